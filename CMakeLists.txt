@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.22)
+project(trafficloc VERSION 0.1.0 DESCRIPTION "Traffic camera localization in LiDAR maps" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(TRAFFICLOC_BUILD_TESTS "Build the test suite" ON)
+option(TRAFFICLOC_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+
+if(TRAFFICLOC_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
+endif()
+add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(Dependencies)
+include(Modules)
+include(Shaders)
+
+add_subdirectory(shaders)
+add_subdirectory(src)
+add_subdirectory(apps)
+
+if(TRAFFICLOC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

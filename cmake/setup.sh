@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# One-step set-up for a fresh Debian 12 machine.
+#   bash cmake/setup.sh demo   install packages, build (Release), run the default job
+#   bash cmake/setup.sh test   install packages, build (Release), run the whole test suite
+#   bash cmake/setup.sh build  install packages and build only
+# Environment: BUILD_DIR (default: build), JOBS (default: nproc).
+set -euo pipefail
+
+mode="${1:-demo}"
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${BUILD_DIR:-$root/build}"
+jobs="${JOBS:-$(nproc)}"
+
+install_packages() {
+  local wanted missing=()
+  mapfile -t wanted < <(grep -v '^\s*#' "$root/cmake/packages.txt" | awk 'NF {print $1}')
+  for p in "${wanted[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]} == 0)); then
+    echo "setup: all ${#wanted[@]} packages already installed"
+    return
+  fi
+  echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+  local sudo=""
+  if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+}
+
+build() {
+  cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DTRAFFICLOC_BUILD_TESTS=ON
+  cmake --build "$build_dir" --parallel "$jobs"
+}
+
+case "$mode" in
+  build)
+    install_packages; build ;;
+  demo)
+    install_packages; build
+    "$build_dir/trafficloc" devices
+    "$build_dir/trafficloc" bench gemm ;;
+  test)
+    install_packages; build
+    cd "$build_dir"
+    ctest --output-on-failure --timeout 900 --parallel "$jobs" ;;
+  *)
+    echo "usage: bash cmake/setup.sh [demo|test|build]" >&2; exit 2 ;;
+esac

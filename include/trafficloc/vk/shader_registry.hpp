@@ -1,0 +1,25 @@
+#pragma once
+// The SPIR-V kernels embedded at build time (cmake/Shaders.cmake), looked up by name.
+// A kernel's name is its path under shaders/ without ".comp", e.g. "linalg/gemm_texel".
+#include <cstddef>
+#include <span>
+#include <string_view>
+
+namespace trafficloc::vk {
+
+struct ShaderBinary {
+  std::string_view name;
+  const unsigned char* code;  // SPIR-V words, 4-byte aligned
+  std::size_t size_bytes;
+};
+
+std::span<const ShaderBinary> all_shaders();
+
+// nullptr when no kernel has that name.
+inline const ShaderBinary* find_shader(std::string_view name) {
+  for (const ShaderBinary& s : all_shaders())
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+}  // namespace trafficloc::vk

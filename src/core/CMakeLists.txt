@@ -1,0 +1,1 @@
+trafficloc_add_module(core SOURCES gemm.cpp)
