@@ -5,6 +5,7 @@
 // pixel (0,0) is the centre of the top-left pixel.
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace trafficloc {
 
