@@ -1,0 +1,113 @@
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/geometry/point_cloud_io.hpp"
+
+namespace trafficloc {
+namespace {
+
+std::filesystem::path temp_dir() {
+  auto dir = std::filesystem::temp_directory_path() /
+             ("trafficloc_test_io_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+PointCloud random_cloud(std::size_t n, bool with_intensity, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-100.f, 100.f);
+  PointCloud c;
+  for (std::size_t i = 0; i < n; ++i) {
+    c.xyz.emplace_back(u(rng), u(rng), u(rng));
+    if (with_intensity) c.intensity.push_back(std::abs(u(rng)));
+  }
+  return c;
+}
+
+struct Case {
+  std::string ext;
+  bool binary;
+  bool intensity;
+};
+
+class RoundTrip : public ::testing::TestWithParam<Case> {};
+
+TEST_P(RoundTrip, KeepsPointsAndIntensity) {
+  const Case c = GetParam();
+  const PointCloud cloud = random_cloud(257, c.intensity, 7);
+  const auto path = temp_dir() / ("cloud" + std::string(c.binary ? "_bin" : "_txt") +
+                                  (c.intensity ? "_i" : "") + c.ext);
+  write_point_cloud(path.string(), cloud, c.binary);
+  const PointCloud back = read_point_cloud(path.string());
+  ASSERT_EQ(back.size(), cloud.size());
+  ASSERT_EQ(back.has_intensity(), c.intensity);
+  // ASCII files print a limited number of digits.
+  const float tol = c.binary ? 0.f : 1e-3f;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    EXPECT_LE((back.xyz[i] - cloud.xyz[i]).cwiseAbs().maxCoeff(), tol) << i;
+    if (c.intensity) {
+      EXPECT_NEAR(back.intensity[i], cloud.intensity[i], tol) << i;
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, RoundTrip,
+                         ::testing::Values(Case{".pcd", true, false}, Case{".pcd", false, false},
+                                           Case{".pcd", true, true}, Case{".pcd", false, true},
+                                           Case{".ply", true, false}, Case{".ply", false, true},
+                                           Case{".PLY", true, true}));
+
+void write_text(const std::filesystem::path& path, const std::string& text) {
+  std::ofstream(path) << text;
+}
+
+const char* kPcdHeader =
+    "# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\n";
+
+TEST(PointCloudIo, NonFiniteIsAnErrorOrDropped) {
+  const auto path = temp_dir() / "nan.pcd";
+  write_text(path, std::string(kPcdHeader) +
+                       "WIDTH 3\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 3\nDATA ascii\n"
+                       "1 2 3\nnan 0 0\n4 5 6\n");
+  EXPECT_THROW(read_point_cloud(path.string()), Error);
+  PointCloudReadReport report;
+  const PointCloud c = read_point_cloud(path.string(), {.drop_non_finite = true}, &report);
+  ASSERT_EQ(c.size(), 2u);
+  EXPECT_EQ(report.points_in_file, 3u);
+  EXPECT_EQ(report.dropped_non_finite, 1u);
+  EXPECT_EQ(c.xyz[1], Eigen::Vector3f(4, 5, 6));
+}
+
+TEST(PointCloudIo, RejectsBadFiles) {
+  const auto dir = temp_dir();
+  EXPECT_THROW(read_point_cloud((dir / "missing.pcd").string()), Error);
+  EXPECT_THROW(read_point_cloud((dir / "cloud.xyz").string()), Error);
+
+  const auto empty = dir / "empty.pcd";
+  write_text(empty, std::string(kPcdHeader) +
+                        "WIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n");
+  EXPECT_THROW(read_point_cloud(empty.string()), Error);
+
+  const auto garbage = dir / "garbage.ply";
+  write_text(garbage, "this is not a point cloud\n");
+  EXPECT_THROW(read_point_cloud(garbage.string()), Error);
+
+  const auto all_nan = dir / "all_nan.pcd";
+  write_text(all_nan, std::string(kPcdHeader) +
+                          "WIDTH 1\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 1\nDATA ascii\n"
+                          "nan nan nan\n");
+  EXPECT_THROW(read_point_cloud(all_nan.string(), {.drop_non_finite = true}), Error);
+
+  EXPECT_THROW(write_point_cloud((dir / "e.pcd").string(), PointCloud{}), Error);
+  PointCloud bad = random_cloud(3, false, 1);
+  bad.intensity = {1.f};
+  EXPECT_THROW(write_point_cloud((dir / "b.pcd").string(), bad), Error);
+  EXPECT_THROW(write_point_cloud((dir / "b.txt").string(), random_cloud(3, false, 1)), Error);
+}
+
+}  // namespace
+}  // namespace trafficloc
