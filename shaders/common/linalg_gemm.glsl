@@ -1,0 +1,83 @@
+// Register-blocked GEMM body shared by the texel-buffer and storage-buffer variants.
+// The including shader defines LOAD_A(texel_index) and LOAD_B(texel_index) returning vec4.
+//
+// Operands are "packed": A as rows of K4 texels (each texel = 4 consecutive k of one row m),
+// B as rows of N4 texels (each texel = 4 consecutive n of one row k), rows padded with zeros.
+// Each invocation computes TM rows x TN4 texels (4*TN4 columns) of C. The lanes of a workgroup
+// run along N and lane l owns texel columns base + l + LANES*j, so the A addresses are the same
+// for every lane (llvmpipe keeps them scalar) and each j reads LANES consecutive B texels.
+#extension GL_EXT_control_flow_attributes : enable
+
+layout(local_size_x_id = 0, local_size_y = 1, local_size_z = 1) in;
+layout(constant_id = 1) const int TM = 8;
+layout(constant_id = 2) const int TN4 = 4;
+
+layout(set = 0, binding = 2) buffer COut { float C[]; };
+layout(set = 0, binding = 3) readonly buffer BiasIn { float bias[]; };
+
+layout(push_constant) uniform Params {
+  int M, N, K4, N4;
+  int lda4, ldb4, ldc;
+  int offA4, offB4, offC, offBias;
+  int strideA4, strideB4, strideC, strideBias;
+  float alpha, beta;
+  int bias_mode;  // 0 none, 1 per row, 2 per column
+  int act;        // 0 none, 1 ReLU, 2 GELU (tanh)
+} p;
+
+float activate(float x) {
+  if (p.act == 1) return max(x, 0.0);
+  if (p.act == 2) return 0.5 * x * (1.0 + tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
+  return x;
+}
+
+void main() {
+  const int lanes = int(gl_WorkGroupSize.x);
+  const int lane = int(gl_LocalInvocationID.x);
+  const int col_base = int(gl_WorkGroupID.x) * lanes * TN4 + lane;
+  const int m0 = int(gl_WorkGroupID.y) * TM;
+  const int batch = int(gl_WorkGroupID.z);
+
+  int a_row[TM];
+  [[unroll]] for (int i = 0; i < TM; ++i)
+    a_row[i] = p.offA4 + batch * p.strideA4 + min(m0 + i, p.M - 1) * p.lda4;
+  int b_col[TN4];
+  [[unroll]] for (int j = 0; j < TN4; ++j)
+    b_col[j] = p.offB4 + batch * p.strideB4 + min(col_base + lanes * j, p.N4 - 1);
+
+  vec4 acc[TM][TN4];
+  [[unroll]] for (int i = 0; i < TM; ++i)
+    [[unroll]] for (int j = 0; j < TN4; ++j) acc[i][j] = vec4(0.0);
+
+  for (int k4 = 0; k4 < p.K4; ++k4) {
+    vec4 a[TM];
+    [[unroll]] for (int i = 0; i < TM; ++i) a[i] = LOAD_A(a_row[i] + k4);
+    [[unroll]] for (int kk = 0; kk < 4; ++kk) {
+      const int brow = (4 * k4 + kk) * p.ldb4;
+      vec4 b[TN4];
+      [[unroll]] for (int j = 0; j < TN4; ++j) b[j] = LOAD_B(brow + b_col[j]);
+      [[unroll]] for (int i = 0; i < TM; ++i)
+        [[unroll]] for (int j = 0; j < TN4; ++j) acc[i][j] = fma(vec4(a[i][kk]), b[j], acc[i][j]);
+    }
+  }
+
+  const int c_base = p.offC + batch * p.strideC;
+  const int bias_base = p.offBias + batch * p.strideBias;
+  [[unroll]] for (int i = 0; i < TM; ++i) {
+    const int m = m0 + i;
+    if (m >= p.M) break;
+    [[unroll]] for (int j = 0; j < TN4; ++j) {
+      const int n0 = 4 * (col_base + lanes * j);
+      [[unroll]] for (int c = 0; c < 4; ++c) {
+        const int n = n0 + c;
+        if (n >= p.N) break;
+        const int idx = c_base + m * p.ldc + n;
+        float v = p.alpha * acc[i][j][c];
+        if (p.beta != 0.0) v += p.beta * C[idx];
+        if (p.bias_mode == 1) v += bias[bias_base + m];
+        else if (p.bias_mode == 2) v += bias[bias_base + n];
+        C[idx] = activate(v);
+      }
+    }
+  }
+}

@@ -1,0 +1,9 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// GEMM with A and B read from storage buffers, for devices whose maxTexelBufferElements is too
+// small for the operands.
+layout(set = 0, binding = 0) readonly buffer AIn { vec4 A[]; };
+layout(set = 0, binding = 1) readonly buffer BIn { vec4 B[]; };
+#define LOAD_A(i) A[(i)]
+#define LOAD_B(i) B[(i)]
+#include "linalg_gemm.glsl"

@@ -1,0 +1,8 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// GEMM with A and B read through RGBA32F uniform texel buffers (fastest on lavapipe).
+layout(set = 0, binding = 0) uniform samplerBuffer A;
+layout(set = 0, binding = 1) uniform samplerBuffer B;
+#define LOAD_A(i) texelFetch(A, (i))
+#define LOAD_B(i) texelFetch(B, (i))
+#include "linalg_gemm.glsl"

@@ -1,0 +1,83 @@
+// GEMM on the CPU with Eigen: the product itself is Eigen's (multi-threaded with OpenMP), the
+// bias and activation epilogue is one parallel pass over C.
+#include <omp.h>
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+
+namespace trafficloc::cpu {
+
+namespace {
+
+using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using ConstMap = Eigen::Map<const RowMat, Eigen::Unaligned, Eigen::OuterStride<>>;
+using Map = Eigen::Map<RowMat, Eigen::Unaligned, Eigen::OuterStride<>>;
+
+void one_product(const GemmDesc& d, const float* a, const float* b, float* c, const float* bias) {
+  const int64_t lda = d.lda_or_dense(), ldb = d.ldb_or_dense(), ldc = d.ldc_or_dense();
+  Map C(c, d.M, d.N, Eigen::OuterStride<>(ldc));
+  if (d.beta == 0.f)
+    C.setZero();  // beta = 0 ignores C, even NaN (BLAS semantics)
+  else if (d.beta != 1.f)
+    C *= d.beta;
+  if (d.K > 0) {
+    ConstMap A(a, d.trans_a ? d.K : d.M, d.trans_a ? d.M : d.K, Eigen::OuterStride<>(lda));
+    ConstMap B(b, d.trans_b ? d.N : d.K, d.trans_b ? d.K : d.N, Eigen::OuterStride<>(ldb));
+    if (!d.trans_a && !d.trans_b) C.noalias() += d.alpha * A * B;
+    else if (d.trans_a && !d.trans_b) C.noalias() += d.alpha * A.transpose() * B;
+    else if (!d.trans_a && d.trans_b) C.noalias() += d.alpha * A * B.transpose();
+    else C.noalias() += d.alpha * A.transpose() * B.transpose();
+  }
+  if (d.bias == BiasMode::None && d.act == Activation::None) return;
+  for (int64_t m = 0; m < d.M; ++m) {
+    float* row = c + m * ldc;
+    const float row_bias = d.bias == BiasMode::PerRow ? bias[m] : 0.f;
+    for (int64_t n = 0; n < d.N; ++n) {
+      float v = row[n] + row_bias + (d.bias == BiasMode::PerColumn ? bias[n] : 0.f);
+      if (d.act == Activation::ReLU) v = v > 0.f ? v : 0.f;
+      else if (d.act == Activation::GELU) v = gelu_tanh(v);
+      row[n] = v;
+    }
+  }
+}
+
+}  // namespace
+
+void CpuBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSlice& b, const BufferSlice& c,
+                      const BufferSlice& bias) {
+  d.validate();
+  TL_CHECK(a && b && c, "gemm: A, B and C must be given");
+  TL_CHECK(d.bias == BiasMode::None || bias, "gemm: a bias mode is set but no bias buffer given");
+  auto fits = [](const BufferSlice& s, int64_t elems, const char* what) {
+    TL_CHECK(s.offset + std::size_t(elems) * 4 <= s.buffer->size_bytes(),
+             "gemm: operand " << what << " needs " << elems << " floats but its buffer is too small");
+  };
+  fits(a, d.a_extent(), "A");
+  fits(b, d.b_extent(), "B");
+  fits(c, d.c_extent(), "C");
+  if (d.bias != BiasMode::None) fits(bias, d.bias_extent(), "bias");
+  if (d.M == 0 || d.N == 0) return;
+
+  const float* pa = data(a);
+  const float* pb = data(b);
+  float* pc = data(c);
+  const float* pbias = d.bias != BiasMode::None ? data(bias) : nullptr;
+  Eigen::setNbThreads(threads_);
+  // Small products run one per thread across the batch; big ones use Eigen's own threading.
+  const bool parallel_batches = d.batch > 1 && double(d.M) * d.N * d.K < 64.0 * 64 * 64 * 8;
+  if (parallel_batches) {
+#pragma omp parallel for num_threads(threads_) schedule(static)
+    for (int64_t i = 0; i < d.batch; ++i)
+      one_product(d, pa + i * d.stride_a, pb + i * d.stride_b, pc + i * d.stride_c,
+                  pbias ? pbias + i * d.stride_bias : nullptr);
+  } else {
+    for (int64_t i = 0; i < d.batch; ++i)
+      one_product(d, pa + i * d.stride_a, pb + i * d.stride_b, pc + i * d.stride_c,
+                  pbias ? pbias + i * d.stride_bias : nullptr);
+  }
+}
+
+}  // namespace trafficloc::cpu

@@ -1,0 +1,154 @@
+// GEMM on Vulkan: packs operands that are not already in the kernel's layout, then runs the
+// register-blocked kernel (texel-buffer or storage-buffer loads). See shaders/common/linalg_gemm.glsl.
+#include <algorithm>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/vk/vulkan_backend.hpp"
+
+namespace trafficloc::vk {
+
+namespace {
+
+// Tile of one invocation: TM rows x 4*TN4 columns; LANES invocations along N per workgroup.
+constexpr uint32_t kLanes = 8, kTM = 8, kTN4 = 4;
+
+struct GemmPush {
+  int32_t M, N, K4, N4;
+  int32_t lda4, ldb4, ldc;
+  int32_t offA4, offB4, offC, offBias;
+  int32_t strideA4, strideB4, strideC, strideBias;
+  float alpha, beta;
+  int32_t bias_mode, act;
+};
+static_assert(sizeof(GemmPush) <= 128);
+
+struct PackPush {
+  int32_t rows_out, cols4_out, rows_in, cols_in;
+  int32_t row_stride, col_stride, offset, in_batch;
+  int32_t out_batch4;
+};
+
+int64_t ceil_div(int64_t a, int64_t b) { return (a + b - 1) / b; }
+
+// An operand as the kernel reads it: a buffer slice at an aligned offset plus a texel offset.
+struct Operand {
+  BufferSlice slice;
+  BufferPtr keep;  // packed copy, when one was made
+  int32_t offset4 = 0, ld4 = 0, stride4 = 0;
+};
+
+}  // namespace
+
+GemmVariant VulkanBackend::gemm_variant() const {
+  if (gemm_variant_ != GemmVariant::Auto) return gemm_variant_;
+  // The texel variant needs operand views of up to maxTexelBufferElements texels; embedded GPUs
+  // with 64K-element limits get the storage variant.
+  return context_->device().max_texel_buffer_elements >= (1u << 24) ? GemmVariant::Texel : GemmVariant::Storage;
+}
+
+void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSlice& b, const BufferSlice& c,
+                         const BufferSlice& bias) {
+  d.validate();
+  TL_CHECK(a && b && c, "gemm: A, B and C must be given");
+  TL_CHECK(d.bias == BiasMode::None || bias, "gemm: a bias mode is set but no bias buffer given");
+  auto fits = [](const BufferSlice& s, int64_t elems, const char* what) {
+    TL_CHECK(s.offset + std::size_t(elems) * 4 <= s.buffer->size_bytes(),
+             "gemm: operand " << what << " needs " << elems << " floats past offset " << s.offset
+                              << " but its buffer has " << s.buffer->size_bytes() << " bytes");
+    TL_CHECK(s.offset % 4 == 0, "gemm: operand " << what << " offset is not float-aligned");
+  };
+  fits(a, d.a_extent(), "A");
+  fits(b, d.b_extent(), "B");
+  fits(c, d.c_extent(), "C");
+  if (d.bias != BiasMode::None) fits(bias, d.bias_extent(), "bias");
+  TL_CHECK(d.c_extent() < (int64_t(1) << 31) && d.a_extent() < (int64_t(1) << 31) && d.b_extent() < (int64_t(1) << 31),
+           "gemm: operands over 2^31 elements are not supported on Vulkan");
+  if (d.M == 0 || d.N == 0) return;
+
+  Context& ctx = *context_;
+  const int64_t K4 = ceil_div(d.K, 4), N4 = ceil_div(d.N, 4);
+  const std::size_t align = std::max<std::size_t>(
+      {ctx.device().min_storage_buffer_offset_alignment, ctx.device().min_texel_buffer_offset_alignment, 16});
+
+  // Rebases a slice to an aligned offset; returns the remainder in floats.
+  auto rebase = [&](const BufferSlice& s, int64_t& rem_floats) {
+    BufferSlice r = s;
+    r.offset = s.offset / align * align;
+    rem_floats = int64_t(s.offset - r.offset) / 4;
+    return r;
+  };
+
+  auto pack = [&](const BufferSlice& src, int64_t rows_out, int64_t cols4_out, int64_t rows_in, int64_t cols_in,
+                  int64_t row_stride, int64_t col_stride, int64_t batch_stride) {
+    Operand op;
+    const int64_t per_batch4 = rows_out * cols4_out;
+    op.keep = allocate(std::size_t(per_batch4 * d.batch) * 16);
+    op.slice = BufferSlice(op.keep);
+    op.ld4 = int32_t(cols4_out);
+    op.stride4 = int32_t(per_batch4);
+    int64_t rem = 0;
+    BufferSlice base = rebase(src, rem);
+    PackPush pp{int32_t(rows_out), int32_t(cols4_out), int32_t(rows_in), int32_t(cols_in), int32_t(row_stride),
+                int32_t(col_stride), int32_t(rem), int32_t(batch_stride), int32_t(per_batch4)};
+    ctx.dispatch({"linalg/gemm_pack"}, {in(base), out(op.slice)}, pp,
+                 uint32_t(ceil_div(per_batch4, 64)), uint32_t(d.batch));
+    return op;
+  };
+
+  const int64_t lda = d.lda_or_dense(), ldb = d.ldb_or_dense();
+  // A: direct when rows are texel-aligned runs of K.
+  Operand A;
+  {
+    int64_t rem = 0;
+    BufferSlice base = rebase(a, rem);
+    const bool direct = !d.trans_a && d.K % 4 == 0 && lda % 4 == 0 && rem % 4 == 0 && d.stride_a % 4 == 0;
+    if (direct) {
+      A.slice = base;
+      A.offset4 = int32_t(rem / 4);
+      A.ld4 = int32_t(lda / 4);
+      A.stride4 = int32_t(d.stride_a / 4);
+    } else {
+      A = d.trans_a ? pack(a, d.M, K4, d.M, d.K, 1, lda, d.stride_a) : pack(a, d.M, K4, d.M, d.K, lda, 1, d.stride_a);
+    }
+  }
+  // B: direct when rows are texel-aligned runs of N and K needs no zero padding rows.
+  Operand B;
+  {
+    int64_t rem = 0;
+    BufferSlice base = rebase(b, rem);
+    const bool direct = !d.trans_b && d.N % 4 == 0 && d.K % 4 == 0 && ldb % 4 == 0 && rem % 4 == 0 &&
+                        d.stride_b % 4 == 0;
+    if (direct) {
+      B.slice = base;
+      B.offset4 = int32_t(rem / 4);
+      B.ld4 = int32_t(ldb / 4);
+      B.stride4 = int32_t(d.stride_b / 4);
+    } else {
+      B = d.trans_b ? pack(b, 4 * K4, N4, d.K, d.N, 1, ldb, d.stride_b)
+                    : pack(b, 4 * K4, N4, d.K, d.N, ldb, 1, d.stride_b);
+    }
+  }
+
+  int64_t c_rem = 0, bias_rem = 0;
+  BufferSlice c_base = rebase(c, c_rem);
+  BufferSlice bias_base = d.bias != BiasMode::None ? rebase(bias, bias_rem) : c_base;
+  GemmPush push{int32_t(d.M), int32_t(d.N), int32_t(K4), int32_t(N4), A.ld4, B.ld4, int32_t(d.ldc_or_dense()),
+                A.offset4, B.offset4, int32_t(c_rem), int32_t(bias_rem), A.stride4, B.stride4,
+                int32_t(d.stride_c), int32_t(d.stride_bias), d.alpha, d.beta,
+                int32_t(d.bias), int32_t(d.act)};
+  if (d.K == 0) push.K4 = 0;
+
+  const bool texel = gemm_variant() == GemmVariant::Texel;
+  const BindAs as = texel ? BindAs::UniformTexelRGBA32F : BindAs::StorageBuffer;
+  const Binding bindings[] = {
+      {A.slice, 0, Access::Read, as},
+      {B.slice, 0, Access::Read, as},
+      {c_base, 0, d.beta != 0.f ? Access::ReadWrite : Access::Write, BindAs::StorageBuffer},
+      {bias_base, 0, Access::Read, BindAs::StorageBuffer},
+  };
+  const Kernel kernel{texel ? "linalg/gemm_texel" : "linalg/gemm_storage", {kLanes, kTM, kTN4}};
+  const uint32_t gx = uint32_t(ceil_div(N4, kLanes * kTN4)), gy = uint32_t(ceil_div(d.M, kTM));
+  ctx.dispatch(kernel, bindings, &push, sizeof push, gx, gy, uint32_t(d.batch));
+}
+
+}  // namespace trafficloc::vk
