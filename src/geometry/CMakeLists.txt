@@ -1,6 +1,6 @@
 # Host geometry: point cloud files, tiling, projection, sampling and grouping, ground truth.
 # PCL is found here only; its headers are included by point_cloud_io.cpp, voxel_downsample.cpp
-# and pcl_reference.cpp (the PCL baselines used by the benchmark and the tests).
+# and pcl_fps.cpp (PCL's sampler, the benchmark's baseline).
 find_package(PCL 1.12 REQUIRED COMPONENTS common io filters)
 trafficloc_add_module(geometry
   SOURCES
@@ -8,6 +8,12 @@ trafficloc_add_module(geometry
     voxel_downsample.cpp
     tiling.cpp
     projection.cpp
+    fps.cpp
+    pcl_fps.cpp
+    grouping.cpp
+    augmentation.cpp
+    correspondences.cpp
+    gal_masks.cpp
   PUBLIC_LIBS Eigen3::Eigen trafficloc::core
   PRIVATE_LIBS ${PCL_LIBRARIES})
 target_include_directories(trafficloc_geometry SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
@@ -17,6 +23,6 @@ target_compile_definitions(trafficloc_geometry PRIVATE ${PCL_DEFINITIONS})
 # library allocates would be freed by the other allocator (heap corruption). The translation
 # units that use PCL types are therefore built for the same baseline as PCL itself.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
-  set_source_files_properties(point_cloud_io.cpp voxel_downsample.cpp
+  set_source_files_properties(point_cloud_io.cpp voxel_downsample.cpp pcl_fps.cpp
     PROPERTIES COMPILE_OPTIONS "-march=x86-64;-mtune=generic")
 endif()

@@ -4,5 +4,7 @@ trafficloc_add_test(test_geometry
     test_voxel_downsample.cpp
     test_tiling.cpp
     test_projection.cpp
+    test_fps_grouping.cpp
+    test_ground_truth.cpp
   LIBS trafficloc::geometry ${OpenCV_LIBS}
   LABELS geometry)
