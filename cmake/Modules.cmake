@@ -12,11 +12,17 @@ function(trafficloc_add_module name)
   set_property(GLOBAL APPEND PROPERTY TRAFFICLOC_MODULES ${target})
 endfunction()
 
-# Adds every sub-folder of the current source dir that has a CMakeLists.txt.
+# Adds every sub-folder of the current source dir that has a CMakeLists.txt, except those named
+# in TRAFFICLOC_SKIP_FOLDERS (a developer's way to build part of a tree under construction).
+set(TRAFFICLOC_SKIP_FOLDERS "" CACHE STRING "Folder names under src/ and tests/ to leave out")
 function(trafficloc_add_subfolders)
   file(GLOB entries LIST_DIRECTORIES true "${CMAKE_CURRENT_SOURCE_DIR}/*")
   list(SORT entries)
   foreach(entry ${entries})
+    get_filename_component(folder ${entry} NAME)
+    if(folder IN_LIST TRAFFICLOC_SKIP_FOLDERS)
+      continue()
+    endif()
     if(IS_DIRECTORY ${entry} AND EXISTS ${entry}/CMakeLists.txt)
       add_subdirectory(${entry})
     endif()

@@ -261,7 +261,8 @@ VkDescriptorSet Context::Impl::allocate_set(Batch& b, VkDescriptorSetLayout layo
 DeviceBuffer& Context::Impl::device_buffer(const BufferSlice& s, const char* what) const {
   TL_CHECK(s.buffer, "vulkan: " << what << " is an empty buffer slice");
   auto* db = dynamic_cast<DeviceBuffer*>(s.buffer);
-  TL_CHECK(db, "vulkan: " << what << " is not a buffer of this Vulkan backend");
+  TL_CHECK(db && (&db->allocator() == device_memory.get() || &db->allocator() == staging_memory.get()),
+           "vulkan: " << what << " is not a buffer of this Vulkan context");
   TL_CHECK(s.offset <= db->size_bytes(), "vulkan: " << what << " offset " << s.offset << " is past the end ("
                                                     << db->size_bytes() << " bytes)");
   return *db;

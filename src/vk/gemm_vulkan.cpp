@@ -138,6 +138,11 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
                 int32_t(d.bias), int32_t(d.act)};
   if (d.K == 0) push.K4 = 0;
 
+  if (d.K == 0) {
+    // Nothing to read from A and B; bind a small placeholder so the descriptors stay valid.
+    if (!scratch_) scratch_ = allocate(64);
+    A.slice = B.slice = BufferSlice(scratch_);
+  }
   const bool texel = gemm_variant() == GemmVariant::Texel;
   const BindAs as = texel ? BindAs::UniformTexelRGBA32F : BindAs::StorageBuffer;
   const Binding bindings[] = {

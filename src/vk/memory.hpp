@@ -68,6 +68,7 @@ class DeviceBuffer final : public Buffer {
     return range_.block->mapped && alloc_.host_visible() ? range_.block->mapped + range_.offset : nullptr;
   }
 
+  const BlockAllocator& allocator() const { return alloc_; }
   VkBuffer vk_buffer() const { return range_.block->buffer; }
   std::size_t block_offset() const { return range_.offset; }
   VkBufferView view(VkFormat format, std::size_t offset, std::size_t range);
