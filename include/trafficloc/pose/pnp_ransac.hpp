@@ -1,0 +1,53 @@
+#pragma once
+// Absolute pose from 2D-3D matches with known intrinsics: robust estimation followed by a
+// Levenberg-Marquardt refinement on the inliers (paper Sec. 4.5).
+//
+// Two robust estimators are available:
+//   - opencv_epnp: OpenCV's solvePnPRansac with the EPnP solver (5-point samples), the
+//     paper's EPnP-RANSAC;
+//   - lo_ransac (default): the project's LO-RANSAC loop (pose/ransac.hpp) with 3-point P3P
+//     samples, and a local optimisation (EPnP on all inliers + LM) whenever a better model is
+//     found. Needing 3 instead of 5 inliers per sample makes it usable at 90 % outliers, where
+//     5-point sampling needs ~10^5-10^6 iterations.
+// Both end with solvePnPRefineLM on the inliers, re-selection of the inliers at the threshold,
+// and a second refinement when they changed.
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "trafficloc/geometry/camera.hpp"
+#include "trafficloc/pose/pose_estimate.hpp"
+
+namespace trafficloc {
+
+enum class PnpEstimator { lo_ransac, opencv_epnp };
+
+struct PnpOptions {
+  // Inlier threshold on the reprojection error, in pixels of the image K belongs to (the
+  // full-resolution image). The authors' code uses 48 px at 1920x1080 with noisy matches.
+  double reprojection_threshold = 8.0;
+  int max_iterations = 10000;  // RANSAC iterations at most (adaptive below that)
+  double confidence = 0.999;   // stop when a better model is this unlikely to be missed
+  int min_inliers = 6;         // fewer inliers than this is a failure (no_consensus)
+  bool refine = true;          // Levenberg-Marquardt on the inliers
+  PnpEstimator estimator = PnpEstimator::lo_ransac;
+  std::uint64_t seed = 0;
+};
+
+// pixels[i] (u, v) in K's image matches points[i] in the world. Throws trafficloc::Error for
+// mismatched sizes, non-finite values or invalid K; returns a failed status (with a reason) for
+// too few matches, degenerate geometry or no consensus.
+PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels,
+                           const std::vector<Eigen::Vector3d>& points, const Intrinsics& K,
+                           const PnpOptions& options = {});
+
+// Reprojection errors (pixels) of every match under a pose; infinity for points behind the
+// camera.
+std::vector<double> reprojection_errors(const std::vector<Eigen::Vector2d>& pixels,
+                                        const std::vector<Eigen::Vector3d>& points,
+                                        const Intrinsics& K, const Pose& T_cam_world);
+
+ReprojectionStats reprojection_stats(const std::vector<double>& errors,
+                                     const std::vector<std::uint32_t>& subset);
+
+}  // namespace trafficloc

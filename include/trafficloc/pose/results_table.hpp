@@ -1,0 +1,16 @@
+#pragma once
+// The results table: one row per split, as Markdown (for people) or JSON (for tools).
+#include <string>
+#include <vector>
+
+#include "trafficloc/pose/metrics.hpp"
+
+namespace trafficloc {
+
+std::string results_table_markdown(const std::vector<SplitSummary>& splits);
+std::string results_table_json(const std::vector<SplitSummary>& splits);
+
+// Writes Markdown for .md and JSON for .json; throws trafficloc::Error otherwise or on failure.
+void write_results_table(const std::string& path, const std::vector<SplitSummary>& splits);
+
+}  // namespace trafficloc

@@ -1,0 +1,7 @@
+trafficloc_add_test(test_pose
+  SOURCES
+    test_pnp.cpp
+    test_focal.cpp
+    test_metrics.cpp
+  LIBS trafficloc::pose nlohmann_json::nlohmann_json
+  LABELS pose)

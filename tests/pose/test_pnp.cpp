@@ -1,0 +1,148 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/pose/metrics.hpp"
+#include "trafficloc/pose/multi_tile.hpp"
+#include "trafficloc/pose/pnp_ransac.hpp"
+#include "trafficloc/pose/refine.hpp"
+#include "trafficloc/pose/synthetic.hpp"
+
+namespace trafficloc {
+namespace {
+
+struct Sweep {
+  double noise, outliers, max_rre_deg, max_rte_m;
+};
+
+class PnpRecovers : public ::testing::TestWithParam<PnpEstimator> {};
+
+TEST_P(PnpRecovers, OnePixelNoiseHalfOutliers) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto p = make_synthetic_pnp_problem({.matches = 1000, .outlier_ratio = 0.5,
+                                               .pixel_noise = 1.0},
+                                              seed);
+    PnpOptions o;
+    o.estimator = GetParam();
+    o.seed = seed;
+    const PoseEstimate e = estimate_pose(p.pixels, p.points, p.K, o);
+    ASSERT_TRUE(e.ok()) << e.reason;
+    const PoseErrors err = pose_errors(p.T_cam_world, e.T_cam_world);
+    EXPECT_LT(err.rre_euler_deg, 0.5) << "seed " << seed;
+    EXPECT_LT(err.rte_m, 0.05) << "seed " << seed;
+    // Inliers: nearly all true matches, few false ones.
+    int true_in = 0;
+    for (auto i : e.inliers) true_in += p.is_inlier[i];
+    EXPECT_GE(true_in, 490);
+    EXPECT_LE(int(e.inliers.size()) - true_in, 10);
+    EXPECT_LT(e.reprojection.median, 2.0);
+    EXPECT_NEAR(e.centre.x(), p.T_cam_world.centre().x(), 0.05);
+    EXPECT_TRUE(e.q_cam_world.toRotationMatrix().isApprox(e.T_cam_world.R, 1e-9));
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Estimators, PnpRecovers,
+                         ::testing::Values(PnpEstimator::lo_ransac, PnpEstimator::opencv_epnp));
+
+TEST(Pnp, NoiseAndOutlierSweep) {
+  const Sweep cases[] = {{0.5, 0.0, 0.1, 0.05}, {2.0, 0.0, 0.3, 0.1},  {1.0, 0.3, 0.3, 0.1},
+                         {2.0, 0.6, 0.5, 0.2},  {1.0, 0.8, 0.5, 0.2},  {1.0, 0.9, 1.0, 0.3},
+                         {2.0, 0.9, 2.0, 0.5}};
+  std::uint64_t seed = 100;
+  for (const Sweep& c : cases) {
+    const auto p = make_synthetic_pnp_problem(
+        {.matches = 1000, .outlier_ratio = c.outliers, .pixel_noise = c.noise}, ++seed);
+    PnpOptions o;
+    o.seed = seed;
+    const PoseEstimate e = estimate_pose(p.pixels, p.points, p.K, o);
+    ASSERT_TRUE(e.ok()) << "noise " << c.noise << " outliers " << c.outliers << ": " << e.reason;
+    const PoseErrors err = pose_errors(p.T_cam_world, e.T_cam_world);
+    EXPECT_LT(err.rre_euler_deg, c.max_rre_deg) << "noise " << c.noise << " outliers " << c.outliers;
+    EXPECT_LT(err.rte_m, c.max_rte_m) << "noise " << c.noise << " outliers " << c.outliers;
+  }
+}
+
+TEST(Pnp, LevenbergMarquardtMatchesOpenCvRefinement) {
+  // The project's LM and OpenCV's solvePnPRefineLM (used inside estimate_pose) minimise the
+  // same cost; from a perturbed start both must reach the same minimum.
+  const auto p = make_synthetic_pnp_problem({.matches = 300, .outlier_ratio = 0.0,
+                                             .pixel_noise = 1.5},
+                                            7);
+  std::vector<std::uint32_t> all(p.points.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  const PoseEstimate e = estimate_pose(p.pixels, p.points, p.K, {.reprojection_threshold = 20});
+  ASSERT_TRUE(e.ok());
+  ASSERT_EQ(e.inliers.size(), all.size());
+  Pose start = p.T_cam_world;
+  start.R = Eigen::AngleAxisd(0.02, Eigen::Vector3d(1, -2, 0.5).normalized()) * start.R;
+  start.t += Eigen::Vector3d(0.3, -0.2, 0.5);
+  const RefineResult r = refine_pose_lm(p.pixels, p.points, all, p.K, start);
+  EXPECT_LT(r.final_rms, r.initial_rms);
+  const PoseErrors d = pose_errors(e.T_cam_world, r.T_cam_world);
+  EXPECT_LT(d.rre_geodesic_deg, 1e-5);
+  EXPECT_LT(d.rte_m, 1e-5);
+  // At the minimum the RMS is about the noise level (sqrt(2) * 1.5 px for 2D residuals).
+  EXPECT_NEAR(r.final_rms, std::sqrt(2.0) * 1.5, 0.3);
+}
+
+TEST(Pnp, DegenerateInputIsReported) {
+  const auto p = make_synthetic_pnp_problem({.matches = 50, .outlier_ratio = 0.0}, 3);
+  // Fewer than 4 matches.
+  std::vector<Eigen::Vector2d> px3(p.pixels.begin(), p.pixels.begin() + 3);
+  std::vector<Eigen::Vector3d> pt3(p.points.begin(), p.points.begin() + 3);
+  const PoseEstimate few = estimate_pose(px3, pt3, p.K);
+  EXPECT_EQ(few.status, PoseStatus::too_few_matches);
+  EXPECT_FALSE(few.reason.empty());
+  // Collinear 3D points.
+  std::vector<Eigen::Vector3d> line;
+  for (int i = 0; i < 50; ++i) line.push_back(Eigen::Vector3d(1, 2, 3) * (i * 0.5) + Eigen::Vector3d(0, 0, 20));
+  const PoseEstimate col = estimate_pose(p.pixels, line, p.K);
+  EXPECT_EQ(col.status, PoseStatus::degenerate);
+  EXPECT_NE(col.reason.find("collinear"), std::string::npos);
+  // All outliers: no consensus.
+  const auto junk = make_synthetic_pnp_problem({.matches = 200, .outlier_ratio = 1.0}, 4);
+  const PoseEstimate none = estimate_pose(junk.pixels, junk.points, junk.K,
+                                          {.reprojection_threshold = 2.0, .max_iterations = 500});
+  EXPECT_FALSE(none.ok());
+  // NaN and mismatched sizes are errors.
+  auto nan_points = p.points;
+  nan_points[5].y() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(estimate_pose(p.pixels, nan_points, p.K), Error);
+  auto nan_pixels = p.pixels;
+  nan_pixels[1].x() = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(estimate_pose(nan_pixels, p.points, p.K), Error);
+  EXPECT_THROW(estimate_pose(px3, p.points, p.K), Error);
+  EXPECT_THROW(estimate_pose(p.pixels, p.points, Intrinsics{}), Error);
+}
+
+TEST(Pnp, MultiTileSolvesPerTileThenOnTheUnionOfInliers) {
+  const auto p = make_synthetic_pnp_problem({.matches = 900, .outlier_ratio = 0.4}, 11);
+  const auto junk = make_synthetic_pnp_problem({.matches = 200, .outlier_ratio = 1.0}, 12);
+  std::vector<TileMatches> tiles(3);
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    tiles[i % 2].pixels.push_back(p.pixels[i]);
+    tiles[i % 2].points.push_back(p.points[i]);
+  }
+  tiles[2].pixels = junk.pixels;  // a tile that sees nothing useful
+  tiles[2].points = junk.points;
+  const auto r = estimate_pose_multi_tile(tiles, p.K, {.reprojection_threshold = 4.0});
+  ASSERT_EQ(r.per_tile.size(), 3u);
+  EXPECT_TRUE(r.per_tile[0].ok());
+  EXPECT_TRUE(r.per_tile[1].ok());
+  ASSERT_TRUE(r.overall.ok()) << r.overall.reason;
+  const PoseErrors err = pose_errors(p.T_cam_world, r.overall.T_cam_world);
+  EXPECT_LT(err.rre_euler_deg, 0.3);
+  EXPECT_LT(err.rte_m, 0.05);
+  ASSERT_EQ(r.overall_inliers.size(), r.overall.inliers.size());
+  int true_in = 0;
+  for (const auto& m : r.overall_inliers) {
+    ASSERT_LT(m.tile, 2u);  // the useless tile contributes no inlier
+    true_in += p.is_inlier[m.match * 2 + m.tile];
+  }
+  EXPECT_GE(true_in, 520);
+}
+
+}  // namespace
+}  // namespace trafficloc
