@@ -1,0 +1,29 @@
+#pragma once
+// Adam / AdamW over a list of parameters; the update runs as a kernel on the parameters'
+// backend, the learning rate (and its schedule, nn/schedule.hpp) lives on the host.
+#include <vector>
+
+#include "trafficloc/tensor/optim.hpp"
+#include "trafficloc/tensor/tensor.hpp"
+
+namespace trafficloc::nn {
+
+using AdamOptions = tensor::AdamHyper;
+
+class Adam {
+ public:
+  Adam(std::vector<tensor::Tensor> parameters, AdamOptions options);
+  // Applies one update with the current gradients (parameters without a gradient are skipped).
+  void step();
+  void zero_grad();
+  void set_lr(float lr) { options_.lr = lr; }
+  float lr() const { return options_.lr; }
+  int64_t steps() const { return t_; }
+
+ private:
+  std::vector<tensor::Tensor> params_, m_, v_;
+  AdamOptions options_;
+  int64_t t_ = 0;
+};
+
+}  // namespace trafficloc::nn

@@ -1,0 +1,19 @@
+#pragma once
+// Elementwise ops with backward. add/mul broadcast b over leading dimensions: b's shape must
+// equal a trailing part of a's shape (or all of it).
+#include "trafficloc/tensor/tensor.hpp"
+
+namespace trafficloc::tensor {
+
+Tensor add(const Tensor& a, const Tensor& b);
+Tensor sub(const Tensor& a, const Tensor& b);
+Tensor mul(const Tensor& a, const Tensor& b);
+Tensor scale(const Tensor& x, float factor);
+Tensor relu(const Tensor& x);
+Tensor leaky_relu(const Tensor& x, float negative_slope = 0.01f);
+Tensor gelu(const Tensor& x);  // tanh approximation, the same formula as the GEMM epilogue
+Tensor sigmoid(const Tensor& x);
+Tensor hard_swish(const Tensor& x);    // x * relu6(x + 3) / 6
+Tensor hard_sigmoid(const Tensor& x);  // relu6(x + 3) / 6
+
+}  // namespace trafficloc::tensor

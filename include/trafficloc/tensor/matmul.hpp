@@ -1,0 +1,14 @@
+#pragma once
+// Matrix products through the backend's GEMM kernel.
+#include "trafficloc/tensor/tensor.hpp"
+
+namespace trafficloc::tensor {
+
+// op(a) @ op(b). a is (M,K) or (batch,M,K); b is (K,N) or (batch,K,N), a 2-D b is shared by all
+// batches. With trans_a / trans_b the stored operand is the transpose (K,M) / (N,K).
+Tensor matmul(const Tensor& a, const Tensor& b, bool trans_a = false, bool trans_b = false);
+
+// x (..., in) @ weight(out, in)^T + bias(out). bias may be undefined.
+Tensor linear(const Tensor& x, const Tensor& weight, const Tensor& bias = {});
+
+}  // namespace trafficloc::tensor

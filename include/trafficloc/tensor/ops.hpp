@@ -1,0 +1,15 @@
+#pragma once
+// Every tensor op.
+#include "trafficloc/tensor/attention.hpp"
+#include "trafficloc/tensor/autograd.hpp"
+#include "trafficloc/tensor/conv.hpp"
+#include "trafficloc/tensor/elementwise.hpp"
+#include "trafficloc/tensor/index.hpp"
+#include "trafficloc/tensor/match.hpp"
+#include "trafficloc/tensor/matmul.hpp"
+#include "trafficloc/tensor/norm.hpp"
+#include "trafficloc/tensor/reduce.hpp"
+#include "trafficloc/tensor/shape_ops.hpp"
+#include "trafficloc/tensor/softmax.hpp"
+#include "trafficloc/tensor/tensor.hpp"
+#include "trafficloc/tensor/optim.hpp"

@@ -1,0 +1,86 @@
+// CPU kernels for attention: Eigen per (batch, head), heads in parallel.
+#include <Eigen/Core>
+#include <cmath>
+
+#include "cpu_kernels.hpp"
+#include "host_ptr.hpp"
+
+namespace trafficloc::tensor::cpu {
+
+namespace {
+template <class T>
+using RowMat = Eigen::Matrix<T, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+template <class T>
+using CStrided = Eigen::Map<const RowMat<T>, 0, Eigen::OuterStride<>>;
+template <class T>
+using Strided = Eigen::Map<RowMat<T>, 0, Eigen::OuterStride<>>;
+}  // namespace
+
+void CpuKernels::attention_forward(const Tensor& q, const Tensor& k, const Tensor& v,
+                                   const Tensor& o, const Tensor& lse, int64_t B, int64_t Lq,
+                                   int64_t Lk, int64_t H, int64_t D, float scale) {
+  real_dispatch(q, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* pq = ptr<T>(q);
+    const T* pk = ptr<T>(k);
+    const T* pv = ptr<T>(v);
+    T* po = ptr<T>(o);
+    T* pl = ptr<T>(lse);
+    const int64_t C = H * D;
+#pragma omp parallel for schedule(dynamic)
+    for (int64_t bh = 0; bh < B * H; ++bh) {
+      const int64_t b = bh / H, h = bh % H;
+      CStrided<T> Q(pq + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
+      CStrided<T> K(pk + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
+      CStrided<T> V(pv + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
+      Strided<T> O(po + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
+      RowMat<T> S = (Q * K.transpose()) * T(scale);
+      T* l = pl + (b * H + h) * Lq;
+      for (int64_t i = 0; i < Lq; ++i) {
+        const T mx = S.row(i).maxCoeff();
+        S.row(i) = (S.row(i).array() - mx).exp().matrix();
+        const T s = S.row(i).sum();
+        S.row(i) /= s;
+        l[i] = mx + std::log(s);
+      }
+      O.noalias() = S * V;
+    }
+  });
+}
+
+void CpuKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t H, int64_t Lq,
+                                 int64_t Lk, float scale) {
+  real_dispatch(s, [&](auto tag_) {
+    using T = decltype(tag_);
+    T* ps = ptr<T>(s);
+    const T* pl = ptr<T>(lse);
+#pragma omp parallel for if (H * Lq * Lk > (1 << 15))
+    for (int64_t r = 0; r < H * Lq; ++r) {
+      T* row = ps + r * Lk;
+      for (int64_t j = 0; j < Lk; ++j) row[j] = std::exp(T(scale) * row[j] - pl[r]);
+    }
+  });
+}
+
+void CpuKernels::attention_dscores(const Tensor& p, const Tensor& dp, const Tensor& o,
+                                   const Tensor& go, int64_t H, int64_t Lq, int64_t Lk, int64_t D,
+                                   float scale) {
+  real_dispatch(p, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* pp = ptr<T>(p);
+    T* pd = ptr<T>(dp);
+    const T* po = ptr<T>(o);
+    const T* pg = ptr<T>(go);
+    const int64_t C = H * D;
+#pragma omp parallel for if (H * Lq * Lk > (1 << 15))
+    for (int64_t r = 0; r < H * Lq; ++r) {
+      const int64_t h = r / Lq, i = r % Lq;
+      T dot = 0;
+      for (int64_t d = 0; d < D; ++d) dot += po[i * C + h * D + d] * pg[i * C + h * D + d];
+      for (int64_t j = 0; j < Lk; ++j)
+        pd[r * Lk + j] = T(scale) * pp[r * Lk + j] * (pd[r * Lk + j] - dot);
+    }
+  });
+}
+
+}  // namespace trafficloc::tensor::cpu

@@ -1,0 +1,269 @@
+// CPU kernels for image ops: im2col/col2im, depthwise convolution, 2x2 max-pool, bilinear x2.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "cpu_kernels.hpp"
+#include "host_ptr.hpp"
+
+namespace trafficloc::tensor::cpu {
+
+namespace {
+// Source coordinate of output index o for a x2 bilinear upsample with half-pixel centres.
+inline void upsample_source(int64_t o, int64_t n, int64_t& i0, int64_t& i1, double& w1) {
+  double s = (double(o) + 0.5) / 2.0 - 0.5;
+  if (s < 0) s = 0;
+  i0 = std::min<int64_t>(static_cast<int64_t>(s), n - 1);
+  i1 = std::min<int64_t>(i0 + 1, n - 1);
+  w1 = s - double(i0);
+}
+}  // namespace
+
+void CpuKernels::im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) {
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* px = ptr<T>(x);
+    T* pc = ptr<T>(cols);
+    const int64_t K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
+#pragma omp parallel for collapse(2)
+    for (int64_t n = 0; n < g.N; ++n)
+      for (int64_t kk = 0; kk < K; ++kk) {
+        const int64_t c = kk / (g.kh * g.kw), i = (kk / g.kw) % g.kh, j = kk % g.kw;
+        const T* img = px + (n * g.C + c) * g.H * g.W;
+        T* dst = pc + (n * K + kk) * P;
+        for (int64_t oy = 0; oy < g.Ho; ++oy) {
+          const int64_t y = oy * g.stride - g.pad + i;
+          for (int64_t ox = 0; ox < g.Wo; ++ox) {
+            const int64_t xx = ox * g.stride - g.pad + j;
+            dst[oy * g.Wo + ox] = (y >= 0 && y < g.H && xx >= 0 && xx < g.W) ? img[y * g.W + xx] : T(0);
+          }
+        }
+      }
+  });
+}
+
+void CpuKernels::col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) {
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* pc = ptr<T>(cols);
+    T* px = ptr<T>(x);
+    const int64_t K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
+#pragma omp parallel for collapse(2)
+    for (int64_t n = 0; n < g.N; ++n)
+      for (int64_t c = 0; c < g.C; ++c)
+        for (int64_t y = 0; y < g.H; ++y)
+          for (int64_t xx = 0; xx < g.W; ++xx) {
+            T acc = 0;
+            for (int64_t i = 0; i < g.kh; ++i) {
+              const int64_t ty = y + g.pad - i;
+              if (ty < 0 || ty % g.stride) continue;
+              const int64_t oy = ty / g.stride;
+              if (oy >= g.Ho) continue;
+              for (int64_t j = 0; j < g.kw; ++j) {
+                const int64_t tx = xx + g.pad - j;
+                if (tx < 0 || tx % g.stride) continue;
+                const int64_t ox = tx / g.stride;
+                if (ox >= g.Wo) continue;
+                acc += pc[(n * K + (c * g.kh + i) * g.kw + j) * P + oy * g.Wo + ox];
+              }
+            }
+            px[((n * g.C + c) * g.H + y) * g.W + xx] = acc;
+          }
+  });
+}
+
+void CpuKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& b,
+                                const Tensor& y, const ConvGeom& g) {
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* px = ptr<T>(x);
+    const T* pw = ptr<T>(w);
+    const T* pb = ptr<T>(b);
+    T* py = ptr<T>(y);
+#pragma omp parallel for collapse(2)
+    for (int64_t n = 0; n < g.N; ++n)
+      for (int64_t c = 0; c < g.C; ++c) {
+        const T* img = px + (n * g.C + c) * g.H * g.W;
+        const T* wc = pw + c * g.kh * g.kw;
+        T* out = py + (n * g.C + c) * g.Ho * g.Wo;
+        for (int64_t oy = 0; oy < g.Ho; ++oy)
+          for (int64_t ox = 0; ox < g.Wo; ++ox) {
+            T acc = pb ? pb[c] : T(0);
+            for (int64_t i = 0; i < g.kh; ++i) {
+              const int64_t yy = oy * g.stride - g.pad + i;
+              if (yy < 0 || yy >= g.H) continue;
+              for (int64_t j = 0; j < g.kw; ++j) {
+                const int64_t xx = ox * g.stride - g.pad + j;
+                if (xx < 0 || xx >= g.W) continue;
+                acc += wc[i * g.kw + j] * img[yy * g.W + xx];
+              }
+            }
+            out[oy * g.Wo + ox] = acc;
+          }
+      }
+  });
+}
+
+void CpuKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy,
+                                         const Tensor& gx, const Tensor& gw, const ConvGeom& g) {
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* px = ptr<T>(x);
+    const T* pw = ptr<T>(w);
+    const T* pg = ptr<T>(gy);
+    T* pdx = ptr<T>(gx);
+    T* pdw = ptr<T>(gw);
+#pragma omp parallel for collapse(2)
+    for (int64_t n = 0; n < g.N; ++n)
+      for (int64_t c = 0; c < g.C; ++c) {
+        const T* wc = pw + c * g.kh * g.kw;
+        const T* go = pg + (n * g.C + c) * g.Ho * g.Wo;
+        T* dimg = pdx + (n * g.C + c) * g.H * g.W;
+        for (int64_t y = 0; y < g.H; ++y)
+          for (int64_t xx = 0; xx < g.W; ++xx) {
+            T acc = 0;
+            for (int64_t i = 0; i < g.kh; ++i) {
+              const int64_t ty = y + g.pad - i;
+              if (ty < 0 || ty % g.stride) continue;
+              const int64_t oy = ty / g.stride;
+              if (oy >= g.Ho) continue;
+              for (int64_t j = 0; j < g.kw; ++j) {
+                const int64_t tx = xx + g.pad - j;
+                if (tx < 0 || tx % g.stride) continue;
+                const int64_t ox = tx / g.stride;
+                if (ox >= g.Wo) continue;
+                acc += wc[i * g.kw + j] * go[oy * g.Wo + ox];
+              }
+            }
+            dimg[y * g.W + xx] = acc;
+          }
+      }
+#pragma omp parallel for
+    for (int64_t c = 0; c < g.C; ++c)
+      for (int64_t i = 0; i < g.kh; ++i)
+        for (int64_t j = 0; j < g.kw; ++j) {
+          T acc = 0;
+          for (int64_t n = 0; n < g.N; ++n) {
+            const T* img = px + (n * g.C + c) * g.H * g.W;
+            const T* go = pg + (n * g.C + c) * g.Ho * g.Wo;
+            for (int64_t oy = 0; oy < g.Ho; ++oy) {
+              const int64_t yy = oy * g.stride - g.pad + i;
+              if (yy < 0 || yy >= g.H) continue;
+              for (int64_t ox = 0; ox < g.Wo; ++ox) {
+                const int64_t xx = ox * g.stride - g.pad + j;
+                if (xx < 0 || xx >= g.W) continue;
+                acc += go[oy * g.Wo + ox] * img[yy * g.W + xx];
+              }
+            }
+          }
+          pdw[(c * g.kh + i) * g.kw + j] = acc;
+        }
+  });
+}
+
+void CpuKernels::max_pool2x2(const Tensor& x, const Tensor& y, const Tensor& idx, int64_t P,
+                             int64_t H, int64_t W) {
+  const int64_t Ho = H / 2, Wo = W / 2;
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* px = ptr<T>(x);
+    T* py = ptr<T>(y);
+    int32_t* pi = ptr<int32_t>(idx);
+#pragma omp parallel for if (P * H * W > (1 << 15))
+    for (int64_t p = 0; p < P; ++p)
+      for (int64_t oy = 0; oy < Ho; ++oy)
+        for (int64_t ox = 0; ox < Wo; ++ox) {
+          T best = -std::numeric_limits<T>::infinity();
+          int32_t at = 0;
+          for (int32_t q = 0; q < 4; ++q) {
+            const T v = px[(p * H + 2 * oy + q / 2) * W + 2 * ox + q % 2];
+            if (v > best) { best = v; at = q; }
+          }
+          py[(p * Ho + oy) * Wo + ox] = best;
+          pi[(p * Ho + oy) * Wo + ox] = at;
+        }
+  });
+}
+
+void CpuKernels::max_pool2x2_backward(const Tensor& gy, const Tensor& idx, const Tensor& gx,
+                                      int64_t P, int64_t H, int64_t W) {
+  const int64_t Ho = H / 2, Wo = W / 2;
+  real_dispatch(gy, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* pg = ptr<T>(gy);
+    const int32_t* pi = ptr<int32_t>(idx);
+    T* px = ptr<T>(gx);
+#pragma omp parallel for if (P * H * W > (1 << 15))
+    for (int64_t p = 0; p < P; ++p)
+      for (int64_t y = 0; y < H; ++y)
+        for (int64_t xx = 0; xx < W; ++xx) {
+          const int64_t oy = y / 2, ox = xx / 2;
+          T v = 0;
+          if (oy < Ho && ox < Wo) {
+            const int64_t o = (p * Ho + oy) * Wo + ox;
+            if (pi[o] == (y % 2) * 2 + xx % 2) v = pg[o];
+          }
+          px[(p * H + y) * W + xx] = v;
+        }
+  });
+}
+
+void CpuKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W) {
+  const int64_t Ho = 2 * H, Wo = 2 * W;
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* px = ptr<T>(x);
+    T* py = ptr<T>(y);
+#pragma omp parallel for if (P * Ho * Wo > (1 << 15))
+    for (int64_t p = 0; p < P; ++p)
+      for (int64_t oy = 0; oy < Ho; ++oy) {
+        int64_t y0, y1;
+        double wy;
+        upsample_source(oy, H, y0, y1, wy);
+        for (int64_t ox = 0; ox < Wo; ++ox) {
+          int64_t x0, x1;
+          double wx;
+          upsample_source(ox, W, x0, x1, wx);
+          const T* img = px + p * H * W;
+          const T top = img[y0 * W + x0] * T(1 - wx) + img[y0 * W + x1] * T(wx);
+          const T bot = img[y1 * W + x0] * T(1 - wx) + img[y1 * W + x1] * T(wx);
+          py[(p * Ho + oy) * Wo + ox] = top * T(1 - wy) + bot * T(wy);
+        }
+      }
+  });
+}
+
+void CpuKernels::upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t P, int64_t H,
+                                     int64_t W) {
+  const int64_t Ho = 2 * H, Wo = 2 * W;
+  real_dispatch(gy, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* pg = ptr<T>(gy);
+    T* px = ptr<T>(gx);
+#pragma omp parallel for if (P * Ho * Wo > (1 << 15))
+    for (int64_t p = 0; p < P; ++p)
+      for (int64_t y = 0; y < H; ++y)
+        for (int64_t xx = 0; xx < W; ++xx) {
+          T acc = 0;
+          // Output rows/columns that read input row y / column xx lie within 2 of 2y / 2xx.
+          for (int64_t oy = std::max<int64_t>(0, 2 * y - 2); oy <= std::min(Ho - 1, 2 * y + 2); ++oy) {
+            int64_t y0, y1;
+            double wy;
+            upsample_source(oy, H, y0, y1, wy);
+            const double fy = (y0 == y ? 1 - wy : 0) + (y1 == y ? wy : 0);
+            if (fy == 0) continue;
+            for (int64_t ox = std::max<int64_t>(0, 2 * xx - 2); ox <= std::min(Wo - 1, 2 * xx + 2); ++ox) {
+              int64_t x0, x1;
+              double wx;
+              upsample_source(ox, W, x0, x1, wx);
+              const double fx = (x0 == xx ? 1 - wx : 0) + (x1 == xx ? wx : 0);
+              if (fx == 0) continue;
+              acc += T(fy * fx) * pg[(p * Ho + oy) * Wo + ox];
+            }
+          }
+          px[(p * H + y) * W + xx] = acc;
+        }
+  });
+}
+
+}  // namespace trafficloc::tensor::cpu

@@ -1,0 +1,203 @@
+// Image ops on NCHW tensors.
+#include "kernels.hpp"
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/tensor/autograd.hpp"
+#include "trafficloc/tensor/conv.hpp"
+#include "trafficloc/tensor/reduce.hpp"
+
+namespace trafficloc::tensor {
+
+using namespace detail;
+
+namespace {
+
+Kernels::ConvGeom conv_geometry(const Tensor& x, const Tensor& w, int stride, int padding,
+                                bool depthwise, const char* name) {
+  check_real(x, name);
+  check_real(w, name);
+  check_same_backend(x, w, name);
+  TL_CHECK(x.dtype() == w.dtype(), name << ": mixed dtypes");
+  TL_CHECK(x.rank() == 4, name << ": input must be (N, C, H, W), got " << to_string(x.shape()));
+  TL_CHECK(w.rank() == 4, name << ": weight must be rank 4, got " << to_string(w.shape()));
+  TL_CHECK(stride >= 1 && padding >= 0, name << ": bad stride " << stride << " / padding " << padding);
+  if (depthwise)
+    TL_CHECK(w.dim(0) == x.dim(1) && w.dim(1) == 1,
+             name << ": weight " << to_string(w.shape()) << " is not (C, 1, kh, kw) for C = " << x.dim(1));
+  else
+    TL_CHECK(w.dim(1) == x.dim(1), name << ": weight " << to_string(w.shape()) << " does not take "
+                                        << x.dim(1) << " input channels");
+  Kernels::ConvGeom g{x.dim(0), x.dim(1), x.dim(2), x.dim(3), w.dim(2), w.dim(3), stride, padding, 0, 0};
+  TL_CHECK(g.H + 2 * padding >= g.kh && g.W + 2 * padding >= g.kw && g.kh > 0 && g.kw > 0,
+           name << ": kernel " << g.kh << "x" << g.kw << " larger than the padded input");
+  g.Ho = (g.H + 2 * padding - g.kh) / stride + 1;
+  g.Wo = (g.W + 2 * padding - g.kw) / stride + 1;
+  return g;
+}
+
+void check_bias(const Tensor& x, const Tensor& bias, int64_t channels, const char* name) {
+  if (!bias.defined()) return;
+  check_same_backend(x, bias, name);
+  TL_CHECK(bias.shape() == Shape{channels}, name << ": bias must have shape (" << channels << ")");
+}
+
+// Gradient of a per-channel bias: dy (N, C, H, W) summed over N, H, W.
+Tensor bias_grad(const Tensor& gy) {
+  return sum(sum(gy.view({gy.dim(0), gy.dim(1), gy.dim(2) * gy.dim(3)}), 2), 0);
+}
+
+}  // namespace
+
+Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, int padding) {
+  const Kernels::ConvGeom g = conv_geometry(x, w, stride, padding, false, "conv2d");
+  const int64_t Cout = w.dim(0), K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
+  check_bias(x, bias, Cout, "conv2d");
+  Tensor cols = empty_like(x, {g.N, K, P}, x.dtype());
+  Tensor y = empty_like(x, {g.N, Cout, g.Ho, g.Wo}, x.dtype());
+  if (y.numel() == 0) return y;
+  kernels_for(x).im2col(x, cols, g);
+  GemmDesc d;
+  d.M = Cout; d.N = P; d.K = K;
+  d.batch = g.N; d.stride_a = 0; d.stride_b = K * P; d.stride_c = Cout * P;
+  d.bias = bias.defined() ? BiasMode::PerRow : BiasMode::None;
+  gemm(d, w, cols, y, bias);
+  if (should_record({&x, &w, &bias})) {
+    record("conv2d", {x, w, bias}, {&y}, [x, w, bias, cols, g, Cout, K, P](const std::vector<Tensor>& gr) {
+      const Tensor& gy = gr[0];
+      Tensor gx, gw, gb;
+      if (x.requires_grad()) {
+        Tensor dcols = empty_like(x, {g.N, K, P}, x.dtype());
+        GemmDesc d;  // dcols_n = W^T dY_n
+        d.M = K; d.N = P; d.K = Cout; d.trans_a = true;
+        d.batch = g.N; d.stride_a = 0; d.stride_b = Cout * P; d.stride_c = K * P;
+        gemm(d, w, gy, dcols);
+        gx = empty_like(x);
+        kernels_for(x).col2im(dcols, gx, g);
+      }
+      if (w.requires_grad()) {
+        gw = empty_like(w);
+        for (int64_t n = 0; n < g.N; ++n) {  // dW = sum_n dY_n cols_n^T
+          GemmDesc d;
+          d.M = Cout; d.N = K; d.K = P; d.trans_b = true; d.beta = n ? 1.f : 0.f;
+          gemm(d, gy.rows(n, n + 1), cols.rows(n, n + 1), gw);
+        }
+      }
+      if (bias.defined() && bias.requires_grad()) gb = bias_grad(gy);
+      return std::vector<Tensor>{gx, gw, gb};
+    });
+  }
+  return y;
+}
+
+Tensor depthwise_conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride,
+                        int padding) {
+  const Kernels::ConvGeom g = conv_geometry(x, w, stride, padding, true, "depthwise_conv2d");
+  check_bias(x, bias, g.C, "depthwise_conv2d");
+  Tensor y = empty_like(x, {g.N, g.C, g.Ho, g.Wo}, x.dtype());
+  if (y.numel() == 0) return y;
+  kernels_for(x).depthwise_conv(x, w, bias, y, g);
+  if (should_record({&x, &w, &bias})) {
+    record("depthwise_conv2d", {x, w, bias}, {&y}, [x, w, bias, g](const std::vector<Tensor>& gr) {
+      Tensor gx = empty_like(x), gw = empty_like(w), gb;
+      kernels_for(x).depthwise_conv_backward(x, w, gr[0], gx, gw, g);
+      if (bias.defined() && bias.requires_grad()) gb = bias_grad(gr[0]);
+      return std::vector<Tensor>{gx, gw, gb};
+    });
+  }
+  return y;
+}
+
+Tensor max_pool2x2(const Tensor& x) {
+  check_real(x, "max_pool2x2");
+  TL_CHECK(x.rank() == 4 && x.dim(2) >= 2 && x.dim(3) >= 2,
+           "max_pool2x2: input must be (N, C, H >= 2, W >= 2), got " << to_string(x.shape()));
+  const int64_t P = x.dim(0) * x.dim(1), H = x.dim(2), W = x.dim(3);
+  Tensor y = empty_like(x, {x.dim(0), x.dim(1), H / 2, W / 2}, x.dtype());
+  Tensor idx = empty_like(x, y.shape(), DType::I32);
+  if (P) kernels_for(x).max_pool2x2(x, y, idx, P, H, W);
+  if (should_record({&x})) {
+    record("max_pool2x2", {x}, {&y}, [x, idx, P, H, W](const std::vector<Tensor>& g) {
+      Tensor gx = empty_like(x);
+      if (P) kernels_for(x).max_pool2x2_backward(g[0], idx, gx, P, H, W);
+      return std::vector<Tensor>{gx};
+    });
+  }
+  return y;
+}
+
+Tensor global_avg_pool(const Tensor& x) {
+  check_real(x, "global_avg_pool");
+  TL_CHECK(x.rank() == 4, "global_avg_pool: input must be (N, C, H, W), got " << to_string(x.shape()));
+  Tensor flat = x.view({x.dim(0), x.dim(1), x.dim(2) * x.dim(3)});
+  if (should_record({&x})) {
+    record("reshape", {x}, {&flat}, [s = x.shape()](const std::vector<Tensor>& g) {
+      return std::vector<Tensor>{g[0].view(s)};
+    });
+  }
+  return mean(flat, 2);
+}
+
+Tensor upsample_bilinear2x(const Tensor& x) {
+  check_real(x, "upsample_bilinear2x");
+  TL_CHECK(x.rank() == 4, "upsample_bilinear2x: input must be (N, C, H, W), got " << to_string(x.shape()));
+  const int64_t P = x.dim(0) * x.dim(1), H = x.dim(2), W = x.dim(3);
+  Tensor y = empty_like(x, {x.dim(0), x.dim(1), 2 * H, 2 * W}, x.dtype());
+  if (y.numel()) kernels_for(x).upsample2x(x, y, P, H, W);
+  if (should_record({&x})) {
+    record("upsample_bilinear2x", {x}, {&y}, [x, P, H, W](const std::vector<Tensor>& g) {
+      Tensor gx = empty_like(x);
+      if (x.numel()) kernels_for(x).upsample2x_backward(g[0], gx, P, H, W);
+      return std::vector<Tensor>{gx};
+    });
+  }
+  return y;
+}
+
+Tensor concat_channels(const std::vector<Tensor>& xs) {
+  TL_CHECK(!xs.empty(), "concat_channels: no inputs");
+  const Tensor& f = xs.front();
+  check_real(f, "concat_channels");
+  TL_CHECK(f.rank() >= 2, "concat_channels: inputs need rank >= 2");
+  int64_t channels = 0;
+  for (const Tensor& x : xs) {
+    check_real(x, "concat_channels");
+    check_same_backend(f, x, "concat_channels");
+    TL_CHECK(x.dtype() == f.dtype() && x.rank() == f.rank(), "concat_channels: mixed inputs");
+    for (int i = 0; i < x.rank(); ++i)
+      TL_CHECK(i == 1 || x.shape()[i] == f.shape()[i],
+               "concat_channels: " << to_string(x.shape()) << " does not fit " << to_string(f.shape()));
+    channels += x.dim(1);
+  }
+  const int64_t N = f.dim(0), inner = f.numel() / std::max<int64_t>(1, f.dim(0) * f.dim(1));
+  Shape shape = f.shape();
+  shape[1] = channels;
+  Tensor y = empty_like(f, shape, f.dtype());
+  std::vector<int64_t> starts;
+  int64_t c0 = 0;
+  for (const Tensor& x : xs) {
+    starts.push_back(c0);
+    if (x.numel()) {
+      Tensor dst = y.view({y.numel()}).rows(c0 * inner, y.numel());
+      kernels_for(f).copy2d(x, x.dim(1) * inner, dst, channels * inner, N, x.dim(1) * inner);
+    }
+    c0 += x.dim(1);
+  }
+  if (should_record(xs)) {
+    std::vector<Shape> shapes;
+    for (const Tensor& x : xs) shapes.push_back(x.shape());
+    record("concat_channels", xs, {&y}, [shapes, starts, N, inner, channels](const std::vector<Tensor>& g) {
+      std::vector<Tensor> out;
+      for (std::size_t i = 0; i < shapes.size(); ++i) {
+        Tensor gx = Tensor::empty(g[0].backend(), shapes[i], g[0].dtype());
+        if (gx.numel()) {
+          Tensor src = g[0].view({g[0].numel()}).rows(starts[i] * inner, g[0].numel());
+          kernels_for(gx).copy2d(src, channels * inner, gx, shapes[i][1] * inner, N, shapes[i][1] * inner);
+        }
+        out.push_back(gx);
+      }
+      return out;
+    });
+  }
+  return y;
+}
+
+}  // namespace trafficloc::tensor

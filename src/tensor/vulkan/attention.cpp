@@ -1,0 +1,33 @@
+// Vulkan kernels for attention: the fused forward and the two elementwise backward steps.
+#include "dispatch.hpp"
+#include "vulkan_kernels.hpp"
+
+namespace trafficloc::tensor::vulkan {
+
+void VulkanKernels::attention_forward(const Tensor& q, const Tensor& k, const Tensor& v,
+                                      const Tensor& o, const Tensor& lse, int64_t B, int64_t Lq,
+                                      int64_t Lk, int64_t H, int64_t D, float scale) {
+  TL_CHECK(D <= 256, "attention: head dimension " << D << " above the fused kernel's 256");
+  struct { uint32_t Lq, Lk, H, C, q_off, k_off, v_off, o_off, l_off; float scale; } p{
+      u32(Lq), u32(Lk), u32(H), u32(H * D), off(q), off(k), off(v), off(o), off(lse), scale};
+  TL_CHECK(B <= 65535 && H <= 65535, "attention: too many batches or heads for one dispatch");
+  // The head dimension is a specialization constant: registers for q and the accumulator.
+  context_of(q).dispatch(vk::Kernel{"nn/attention", {u32(D)}}, {rd(q), rd(k), rd(v), wr(o), wr(lse)}, p,
+                         u32((Lq + 15) / 16), u32(H), u32(B));
+}
+
+void VulkanKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t H, int64_t Lq,
+                                    int64_t Lk, float scale) {
+  struct { uint32_t rows, Lk, s_off, l_off; float scale; } p{u32(H * Lq), u32(Lk), off(s), off(lse), scale};
+  run_1d(s, "nn/attention_probs", {rw(s), rd(lse)}, p, H * Lq * Lk, 256);
+}
+
+void VulkanKernels::attention_dscores(const Tensor& prob, const Tensor& dp, const Tensor& o,
+                                      const Tensor& go, int64_t H, int64_t Lq, int64_t Lk,
+                                      int64_t D, float scale) {
+  struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off; float scale; } p{
+      u32(H), u32(Lq), u32(Lk), u32(D), off(prob), off(dp), off(o), off(go), scale};
+  run_1d(prob, "nn/attention_dscores", {rd(prob), rw(dp), rd(o), rd(go)}, p, H * Lq, 64);
+}
+
+}  // namespace trafficloc::tensor::vulkan

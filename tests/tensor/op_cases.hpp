@@ -1,0 +1,23 @@
+#pragma once
+// The table of op cases shared by the finite-difference checks (CPU, fp64) and the
+// Vulkan-vs-CPU checks: each case builds its outputs from its inputs with the public ops.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "trafficloc/tensor/ops.hpp"
+
+namespace trafficloc::tensor::testing {
+
+struct OpCase {
+  std::string name;
+  std::vector<Shape> inputs;
+  std::function<std::vector<Tensor>(const std::vector<Tensor>&)> run;
+  double input_scale = 1.0;  // inputs are uniform in [-scale, scale]
+  // Vulkan vs CPU (fp32): |vk - cpu| <= tol * max(1, max |cpu|) per tensor.
+  double vulkan_tol = 2e-5;
+};
+
+std::vector<OpCase> op_cases();
+
+}  // namespace trafficloc::tensor::testing

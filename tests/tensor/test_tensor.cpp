@@ -1,0 +1,174 @@
+// Tensor storage, views and the autograd tape on the CPU backend.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <cmath>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/tensor/ops.hpp"
+
+namespace trafficloc::tensor {
+namespace {
+
+TEST(Tensor, UploadDownloadAndViews) {
+  cpu::CpuBackend be(1);
+  const std::vector<float> v{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11};
+  Tensor t = Tensor::from_host(be, {3, 4}, std::span<const float>(v));
+  EXPECT_EQ(t.numel(), 12);
+  EXPECT_EQ(t.dim(-1), 4);
+  EXPECT_EQ(t.to_host(), v);
+  Tensor r = t.rows(1, 3);
+  EXPECT_EQ(r.shape(), (Shape{2, 4}));
+  EXPECT_EQ(r.buffer(), t.buffer());  // no copy
+  EXPECT_EQ(r.to_host(), std::vector<float>(v.begin() + 4, v.end()));
+  Tensor w = t.view({2, -1});
+  EXPECT_EQ(w.shape(), (Shape{2, 6}));
+  EXPECT_THROW(t.view({5, -1}), Error);
+  EXPECT_THROW(t.rows(2, 4), Error);
+  EXPECT_THROW(Tensor::from_host(be, {2, 2}, std::span<const float>(v)), Error);
+  Tensor z = Tensor::zeros(be, {2, 3});
+  EXPECT_EQ(z.to_host(), std::vector<float>(6, 0.f));
+  Tensor d = t.to(be, DType::F64);
+  EXPECT_EQ(d.dtype(), DType::F64);
+  EXPECT_DOUBLE_EQ(d.to_host_f64()[7], 7.0);
+}
+
+TEST(Tensor, BadShapesAreReported) {
+  cpu::CpuBackend be(1);
+  Tensor a = Tensor::zeros(be, {3, 4}), b = Tensor::zeros(be, {3});
+  EXPECT_THROW(add(a, b), Error);
+  EXPECT_THROW(matmul(a, a), Error);
+  EXPECT_THROW(attention(a.view({1, 3, 4}), a.view({1, 3, 4}), a.view({1, 3, 4}), 3), Error);
+  const std::vector<int32_t> idx{0, 5};
+  EXPECT_THROW(gather_rows(a, idx), Error);
+  EXPECT_THROW(layer_norm(a, b, b), Error);
+  EXPECT_THROW(conv2d(a.view({1, 1, 3, 4}), Tensor::zeros(be, {1, 2, 3, 3}), Tensor()), Error);
+}
+
+TEST(Autograd, AccumulatesLeafGradientsAndClearsTape) {
+  cpu::CpuBackend be(1);
+  const std::vector<double> xv{1.0, -2.0, 3.0};
+  Tensor x = Tensor::from_host(be, {3}, std::span<const double>(xv));
+  x.requires_grad_();
+  // y = sum(x * x + 3x): dy/dx = 2x + 3
+  Tensor y = sum(add(mul(x, x), scale(x, 3.f)), 0);
+  EXPECT_GT(tape_size(), 0u);
+  backward(y);
+  EXPECT_EQ(tape_size(), 0u);
+  std::vector<double> g = x.grad().to_host_f64();
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(g[i], 2 * xv[i] + 3);
+  // A second pass accumulates into the leaf.
+  backward(sum(x, 0));
+  g = x.grad().to_host_f64();
+  for (int i = 0; i < 3; ++i) EXPECT_DOUBLE_EQ(g[i], 2 * xv[i] + 4);
+  x.zero_grad();
+  EXPECT_FALSE(x.grad().defined());
+}
+
+TEST(Autograd, NoGradRecordsNothing) {
+  cpu::CpuBackend be(1);
+  Tensor x = Tensor::full(be, {4, 4}, 0.5);
+  x.requires_grad_();
+  {
+    NoGradGuard ng;
+    Tensor y = relu(matmul(x, x));
+    EXPECT_FALSE(y.requires_grad());
+    EXPECT_EQ(tape_size(), 0u);
+  }
+  Tensor y = relu(x);
+  EXPECT_TRUE(y.requires_grad());
+  EXPECT_EQ(tape_size(), 1u);
+  clear_tape();
+  EXPECT_EQ(tape_size(), 0u);
+  EXPECT_THROW(backward(Tensor::zeros(be, {1})), Error);
+}
+
+TEST(Autograd, HostLossGradientInjectedIntoTheGraph) {
+  // Loss computed on the host with Eigen: L = 0.5 |softmax(W x) - t|^2, seeded back into
+  // backward(); compare dL/dW with a host-only finite difference.
+  cpu::CpuBackend be(1);
+  const std::vector<double> wv{0.3, -0.2, 0.5, 0.1, 0.7, -0.4};
+  const std::vector<double> xv{1.0, -0.5};
+  const Eigen::Vector3d target(0.2, 0.5, 0.3);
+  auto host_loss = [&](const std::vector<double>& w, Eigen::Vector3d* grad_p) {
+    cpu::CpuBackend b2(1);
+    NoGradGuard ng;
+    Tensor W = Tensor::from_host(b2, {3, 2}, std::span<const double>(w));
+    Tensor X = Tensor::from_host(b2, {1, 2}, std::span<const double>(xv));
+    std::vector<double> p = softmax(linear(X, W)).to_host_f64();
+    Eigen::Vector3d pv(p[0], p[1], p[2]);
+    if (grad_p) *grad_p = pv - target;
+    return 0.5 * (pv - target).squaredNorm();
+  };
+  Tensor W = Tensor::from_host(be, {3, 2}, std::span<const double>(wv));
+  W.requires_grad_();
+  Tensor X = Tensor::from_host(be, {1, 2}, std::span<const double>(xv));
+  Tensor p = softmax(linear(X, W));
+  // The host part: download, loss and gradient with Eigen, upload the gradient.
+  std::vector<double> ph = p.to_host_f64();
+  Eigen::Vector3d pv(ph[0], ph[1], ph[2]);
+  Eigen::Vector3d dp = pv - target;
+  const std::vector<double> dpv{dp[0], dp[1], dp[2]};
+  backward({{p, Tensor::from_host(be, {1, 3}, std::span<const double>(dpv))}});
+  const std::vector<double> g = W.grad().to_host_f64();
+  for (int i = 0; i < 6; ++i) {
+    std::vector<double> wp = wv, wm = wv;
+    wp[i] += 1e-6;
+    wm[i] -= 1e-6;
+    const double numeric = (host_loss(wp, nullptr) - host_loss(wm, nullptr)) / 2e-6;
+    EXPECT_NEAR(g[i], numeric, 1e-8);
+  }
+}
+
+TEST(Ops, AttentionLogitsAreUnscaledDotProducts) {
+  cpu::CpuBackend be(1);
+  std::vector<double> q(1 * 2 * 4), k(1 * 3 * 4);
+  for (std::size_t i = 0; i < q.size(); ++i) q[i] = 0.1 * double(i) - 0.3;
+  for (std::size_t i = 0; i < k.size(); ++i) k[i] = 0.05 * double(i * i % 7) - 0.2;
+  Tensor Q = Tensor::from_host(be, {1, 2, 4}, std::span<const double>(q));
+  Tensor K = Tensor::from_host(be, {1, 3, 4}, std::span<const double>(k));
+  AttentionResult r = attention(Q, K, K, 2, {1});
+  ASSERT_EQ(r.logits.shape(), (Shape{1, 1, 2, 3}));
+  const std::vector<double> l = r.logits.to_host_f64();
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 3; ++j) {
+      double dot = 0;
+      for (int d = 0; d < 2; ++d) dot += q[i * 4 + 2 + d] * k[j * 4 + 2 + d];
+      EXPECT_NEAR(l[i * 3 + j], dot, 1e-12);
+    }
+  // Attention output against a direct softmax(qk^T/sqrt(d)) v.
+  const std::vector<double> o = r.out.to_host_f64();
+  for (int h = 0; h < 2; ++h)
+    for (int i = 0; i < 2; ++i) {
+      double s[3], z = 0;
+      for (int j = 0; j < 3; ++j) {
+        double dot = 0;
+        for (int d = 0; d < 2; ++d) dot += q[i * 4 + h * 2 + d] * k[j * 4 + h * 2 + d];
+        s[j] = std::exp(dot / std::sqrt(2.0));
+        z += s[j];
+      }
+      for (int d = 0; d < 2; ++d) {
+        double acc = 0;
+        for (int j = 0; j < 3; ++j) acc += s[j] / z * k[j * 4 + h * 2 + d];
+        EXPECT_NEAR(o[i * 4 + h * 2 + d], acc, 1e-9);  // the kernel scale is fp32
+      }
+    }
+}
+
+TEST(Ops, WindowSoftArgmaxOfAPeakIsItsPosition) {
+  cpu::CpuBackend be(1);
+  std::vector<float> s(5 * 6, 0.f);
+  s[3 * 6 + 4] = 10.f;  // row 3, column 4
+  s[0] = 9.f;           // outside the window: ignored
+  Tensor S = Tensor::from_host(be, {1, 5, 6}, std::span<const float>(s));
+  std::vector<float> uv = window_soft_argmax(S, 1, 0.01f).to_host();
+  EXPECT_NEAR(uv[0], 4.f, 1e-4);
+  EXPECT_NEAR(uv[1], 3.f, 1e-4);
+  std::vector<float> full = soft_argmax(S, 100.f).to_host();  // nearly uniform
+  EXPECT_NEAR(full[0], 2.5f, 0.05f);
+  EXPECT_NEAR(full[1], 2.0f, 0.05f);
+}
+
+}  // namespace
+}  // namespace trafficloc::tensor

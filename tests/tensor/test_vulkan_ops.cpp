@@ -1,0 +1,137 @@
+// Every op on the Vulkan backend against the CPU backend (fp32 both), forward outputs and
+// backward gradients, on random inputs of odd shapes; and the Adam kernel.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "op_cases.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/nn/adam.hpp"
+#include "vulkan_fixture.hpp"
+
+namespace trafficloc::tensor::testing {
+namespace {
+
+struct RunResult {
+  std::vector<std::vector<float>> outputs, grads;
+};
+
+RunResult run_case(Backend& be, const OpCase& oc, const std::vector<std::vector<float>>& inputs,
+                   uint32_t seed) {
+  std::vector<Tensor> xs;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    xs.push_back(Tensor::from_host(be, oc.inputs[i], std::span<const float>(inputs[i])));
+    xs.back().requires_grad_();
+  }
+  std::vector<Tensor> outs = oc.run(xs);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  std::vector<std::pair<Tensor, Tensor>> seeds;
+  RunResult r;
+  for (const Tensor& o : outs) {
+    std::vector<float> w(static_cast<std::size_t>(o.numel()));
+    for (float& x : w) x = u(rng);
+    seeds.push_back({o, Tensor::from_host(be, o.shape(), std::span<const float>(w))});
+    r.outputs.push_back(o.to_host());
+  }
+  backward(seeds);
+  for (const Tensor& x : xs) r.grads.push_back(x.grad().to_host());
+  return r;
+}
+
+void expect_close(const std::vector<float>& vk, const std::vector<float>& cpu, double tol,
+                  const std::string& what) {
+  ASSERT_EQ(vk.size(), cpu.size()) << what;
+  double mag = 1.0;
+  for (float c : cpu) mag = std::max(mag, double(std::abs(c)));
+  for (std::size_t i = 0; i < vk.size(); ++i) {
+    ASSERT_TRUE(std::isfinite(vk[i])) << what << " element " << i;
+    EXPECT_NEAR(vk[i], cpu[i], tol * mag) << what << " element " << i;
+  }
+}
+
+class VulkanVsCpu : public ::testing::TestWithParam<OpCase> {};
+
+TEST_P(VulkanVsCpu, ForwardAndBackwardAgree) {
+  const OpCase& oc = GetParam();
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> u(-float(oc.input_scale), float(oc.input_scale));
+  std::vector<std::vector<float>> inputs;
+  for (const Shape& s : oc.inputs) {
+    inputs.emplace_back(static_cast<std::size_t>(numel_of(s)));
+    for (float& x : inputs.back()) x = u(rng);
+  }
+  cpu::CpuBackend cpu_be(1);
+  const RunResult ref = run_case(cpu_be, oc, inputs, 7);
+  const RunResult got = run_case(shared_vulkan(), oc, inputs, 7);
+  ASSERT_EQ(ref.outputs.size(), got.outputs.size());
+  for (std::size_t j = 0; j < ref.outputs.size(); ++j)
+    expect_close(got.outputs[j], ref.outputs[j], oc.vulkan_tol, oc.name + " output " + std::to_string(j));
+  for (std::size_t i = 0; i < ref.grads.size(); ++i)
+    expect_close(got.grads[i], ref.grads[i], oc.vulkan_tol, oc.name + " gradient " + std::to_string(i));
+}
+
+INSTANTIATE_TEST_SUITE_P(Ops, VulkanVsCpu, ::testing::ValuesIn(op_cases()),
+                         [](const ::testing::TestParamInfo<OpCase>& p) { return p.param.name; });
+
+TEST(VulkanOps, OneSubmitPerForward) {
+  // A chain of ops records into one command buffer: nothing is submitted until a download.
+  vk::VulkanBackend& be = shared_vulkan();
+  be.finish();
+  const uint64_t submits = be.context().submit_count();
+  const uint64_t dispatches = be.context().dispatch_count();
+  std::vector<float> v(6 * 10, 0.25f);
+  Tensor x = Tensor::from_host(be, {6, 10}, std::span<const float>(v));
+  Tensor y = softmax(gelu(add(x, x)));
+  for (int i = 0; i < 5; ++i) y = relu(scale(y, 2.f));
+  const uint64_t before_download = be.context().submit_count();
+  std::vector<float> out = y.to_host();
+  EXPECT_LE(before_download - submits, 1u);
+  EXPECT_GE(be.context().dispatch_count() - dispatches, 14u);  // the ops ran as kernels
+  EXPECT_NEAR(out[0], 0.1f * 32.f, 1e-4);
+}
+
+TEST(Adam, KernelMatchesHostReferenceOnBothBackends) {
+  const int64_t n = 37;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  std::vector<float> p0(n), g0(n);
+  for (auto& x : p0) x = u(rng);
+  for (auto& x : g0) x = u(rng);
+  for (bool decoupled : {false, true}) {
+    nn::AdamOptions opt;
+    opt.lr = 0.01f;
+    opt.weight_decay = 0.1f;
+    opt.decoupled = decoupled;
+    // Host reference for 3 steps with the same gradient.
+    std::vector<double> p(p0.begin(), p0.end()), m(n, 0.0), v(n, 0.0);
+    for (int t = 1; t <= 3; ++t)
+      for (int64_t i = 0; i < n; ++i) {
+        double g = g0[i] + (decoupled ? 0.0 : opt.weight_decay * p[i]);
+        m[i] = opt.beta1 * m[i] + (1 - opt.beta1) * g;
+        v[i] = opt.beta2 * v[i] + (1 - opt.beta2) * g * g;
+        const double mh = m[i] / (1 - std::pow(double(opt.beta1), t));
+        const double vh = v[i] / (1 - std::pow(double(opt.beta2), t));
+        p[i] -= opt.lr * (mh / (std::sqrt(vh) + opt.eps) + (decoupled ? opt.weight_decay * p[i] : 0.0));
+      }
+    cpu::CpuBackend cpu_be(1);
+    for (Backend* be : {static_cast<Backend*>(&cpu_be), static_cast<Backend*>(&shared_vulkan())}) {
+      Tensor w = Tensor::from_host(*be, {n}, std::span<const float>(p0));
+      w.requires_grad_();
+      nn::Adam adam({w}, opt);
+      for (int t = 0; t < 3; ++t) {
+        w.zero_grad();
+        Tensor gsum = mul(w, Tensor::from_host(*be, {n}, std::span<const float>(g0)));
+        backward(sum(gsum, 0));  // d/dw sum(w * g0) = g0
+        adam.step();
+      }
+      const std::vector<float> got = w.to_host();
+      for (int64_t i = 0; i < n; ++i) EXPECT_NEAR(got[i], p[i], 1e-5) << be->name() << " element " << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trafficloc::tensor::testing
