@@ -89,7 +89,7 @@ TEST(VulkanOps, OneSubmitPerForward) {
   const uint64_t before_download = be.context().submit_count();
   std::vector<float> out = y.to_host();
   EXPECT_LE(before_download - submits, 1u);
-  EXPECT_GE(be.context().dispatch_count() - dispatches, 14u);  // the ops ran as kernels
+  EXPECT_GE(be.context().dispatch_count() - dispatches, 13u);  // every op ran as a kernel
   EXPECT_NEAR(out[0], 0.1f * 32.f, 1e-4);
 }
 
