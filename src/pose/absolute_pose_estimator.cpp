@@ -4,6 +4,8 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>  // after Eigen
 
+#include "trafficloc/pose/refine.hpp"
+
 namespace trafficloc::detail {
 namespace {
 
@@ -111,41 +113,16 @@ std::vector<std::uint32_t> AbsolutePoseEstimator::inliers(const Pose& model) con
 }
 
 void AbsolutePoseEstimator::local_optimise(Pose& model) const {
-  const auto in = inliers(model);
-  if (in.size() < 6) return;
-  Pose fitted = model;
-  if (epnp_then_lm(pixels_, points_, in, K_, fitted)) {
+  // Levenberg-Marquardt from the minimal model on its inliers, re-selecting them once: cheap
+  // enough to run on every new best model.
+  for (int round = 0; round < 2; ++round) {
+    const auto in = inliers(model);
+    if (in.size() < 6) return;
+    const RefineResult r = refine_pose_lm(pixels_, points_, in, K_, model, {.max_iterations = 10});
     std::size_t a = 0, b = 0;
-    if (score(fitted, a) < score(model, b)) model = fitted;
+    if (!(score(r.T_cam_world, a) < score(model, b))) return;
+    model = r.T_cam_world;
   }
-  // LM from the current model as well: EPnP can lose to the minimal solution with few inliers.
-  Pose refined = model;
-  refine_lm_opencv(pixels_, points_, inliers(model), K_, refined);
-  std::size_t a = 0, b = 0;
-  if (score(refined, a) < score(model, b)) model = refined;
-}
-
-bool epnp_then_lm(const std::vector<Eigen::Vector2d>& pixels,
-                  const std::vector<Eigen::Vector3d>& points,
-                  const std::vector<std::uint32_t>& subset, const Intrinsics& K, Pose& pose) {
-  if (subset.size() < 4) return false;
-  std::vector<cv::Point2d> img;
-  std::vector<cv::Point3d> obj;
-  gather(pixels, points, subset, img, obj);
-  cv::Mat rvec, tvec;
-  bool ok = false;
-  try {
-    ok = cv::solvePnP(obj, img, camera_matrix(K), cv::noArray(), rvec, tvec, false,
-                      cv::SOLVEPNP_EPNP);
-    if (ok) cv::solvePnPRefineLM(obj, img, camera_matrix(K), cv::noArray(), rvec, tvec);
-  } catch (const cv::Exception&) {
-    return false;
-  }
-  if (!ok) return false;
-  Pose p = from_cv(rvec, tvec);
-  if (!p.R.allFinite() || !p.t.allFinite()) return false;
-  pose = p;
-  return true;
 }
 
 void refine_lm_opencv(const std::vector<Eigen::Vector2d>& pixels,

@@ -1,7 +1,7 @@
 #pragma once
 // The RANSAC estimator of an absolute pose with known intrinsics: P3P minimal solutions,
-// MSAC scoring on the reprojection error, and EPnP + Levenberg-Marquardt on the inliers as the
-// local optimisation.
+// MSAC scoring on the reprojection error, and Levenberg-Marquardt on the inliers as the local
+// optimisation.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -33,11 +33,6 @@ class AbsolutePoseEstimator {
   double threshold2_;
   std::vector<Eigen::Vector3d> bearings_;  // K^-1 (u, v, 1), for the minimal solver
 };
-
-// EPnP on a subset (>= 4 matches) followed by solvePnPRefineLM; false when OpenCV fails.
-bool epnp_then_lm(const std::vector<Eigen::Vector2d>& pixels,
-                  const std::vector<Eigen::Vector3d>& points,
-                  const std::vector<std::uint32_t>& subset, const Intrinsics& K, Pose& pose);
 
 // solvePnPRefineLM from `pose` on a subset (>= 4 matches).
 void refine_lm_opencv(const std::vector<Eigen::Vector2d>& pixels,

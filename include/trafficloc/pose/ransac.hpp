@@ -71,7 +71,11 @@ RansacResult<typename Estimator::Model> ransac(const Estimator& estimator,
       std::size_t count = 0;
       const double score = estimator.score(m, count);
       if (score >= best.score) continue;
-      // A new best: polish it on its inliers and keep the polished model if it is better.
+      if (count <= best.inliers) {  // better score, no more support: keep it unpolished
+        best = {m, true, score, count, 0};
+        continue;
+      }
+      // More support than ever: polish it on its inliers and keep the polished model if better.
       Model polished = m;
       estimator.local_optimise(polished);
       std::size_t polished_count = 0;

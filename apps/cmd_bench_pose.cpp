@@ -1,0 +1,209 @@
+// `trafficloc bench pose`: robust PnP on seeded synthetic problems (1000 matches, 1 px noise,
+// 30/60/90 % outliers) for the project's solvers side by side with OpenCV's solvePnPRansac
+// called with its defaults, plus farthest point sampling of 20480 points against PCL's
+// FarthestPointSampling on the same cloud.
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+
+#include "args.hpp"
+#include "bench_util.hpp"
+#include "command.hpp"
+#include "trafficloc/geometry/fps.hpp"
+#include "trafficloc/pose/focal_search.hpp"
+#include "trafficloc/pose/metrics.hpp"
+#include "trafficloc/pose/opencv_baseline.hpp"
+#include "trafficloc/pose/pnp_ransac.hpp"
+#include "trafficloc/pose/synthetic.hpp"
+
+namespace trafficloc::cli {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+struct MethodRow {
+  std::string method;
+  double outliers = 0;
+  int problems = 0, successes = 0;
+  double median_rre_deg = 0, median_rte_m = 0, median_ms = 0;
+  double median_focal_error_pct = -1;  // unknown-focal rows only
+};
+
+// Success: the tightest accuracy bucket of the metrics (RRE < 1 deg and RTE < 0.1 m).
+bool success(const PoseErrors& e) { return e.rre_euler_deg < 1.0 && e.rte_m < 0.1; }
+
+template <class Solve>
+MethodRow run_method(const std::string& name, double outliers, int problems, std::uint64_t seed,
+                     Solve solve) {
+  MethodRow row{name, outliers, problems};
+  std::vector<double> rre, rte, ms, focal_err;
+  for (int k = 0; k < problems; ++k) {
+    const auto p = make_synthetic_pnp_problem(
+        {.matches = 1000, .outlier_ratio = outliers, .pixel_noise = 1.0},
+        seed + std::uint64_t(k));
+    const double t0 = now_ms();
+    const PoseEstimate e = solve(p, seed + std::uint64_t(k));
+    ms.push_back(now_ms() - t0);
+    if (!e.ok()) {  // a failure counts as an infinite error in the medians
+      rre.push_back(kInf);
+      rte.push_back(kInf);
+      focal_err.push_back(kInf);
+      continue;
+    }
+    const PoseErrors err = pose_errors(p.T_cam_world, e.T_cam_world);
+    rre.push_back(err.rre_euler_deg);
+    rte.push_back(err.rte_m);
+    focal_err.push_back(100.0 * std::abs(e.focal / p.K.fx - 1.0));
+    row.successes += success(err);
+  }
+  row.median_rre_deg = median(rre);
+  row.median_rte_m = median(rte);
+  row.median_ms = median(ms);
+  if (name.find("unknown focal") != std::string::npos) row.median_focal_error_pct = median(focal_err);
+  return row;
+}
+
+struct FpsRow {
+  int points = 0, centres = 0;
+  double ours_ms = 0, pcl_ms = 0;
+  bool identical = false;
+};
+
+FpsRow time_fps(const std::vector<Eigen::Vector3f>& cloud, int centres, int reps) {
+  FpsRow row{int(cloud.size()), centres};
+  std::vector<double> ours, pcl;
+  std::vector<std::uint32_t> a, b;
+  for (int r = 0; r < reps; ++r) {
+    double t0 = now_ms();
+    b = farthest_point_sampling_pcl(cloud, std::size_t(centres), unsigned(r + 1));
+    pcl.push_back(now_ms() - t0);
+    t0 = now_ms();
+    a = farthest_point_sampling_from(cloud, std::size_t(centres), b[0]);  // same start point
+    ours.push_back(now_ms() - t0);
+  }
+  row.ours_ms = median(ours);
+  row.pcl_ms = median(pcl);
+  row.identical = a == b;
+  return row;
+}
+
+std::string num(double v, const char* fmt) { return std::isfinite(v) ? format(fmt, v) : "inf"; }
+
+int run_bench_pose(const Args& args) {
+  ArgParser parser(
+      "trafficloc bench pose [options]",
+      {{"problems", "synthetic problems per outlier ratio", true, "20"},
+       {"focal-problems", "problems per ratio for the unknown-focal solver (0: skip)", true, "5"},
+       {"seed", "seed of the first problem", true, "1"},
+       {"fps-reps", "repetitions of each FPS timing (median reported)", true, "5"},
+       {"json", "print JSON instead of tables", false, ""}});
+  if (!parser.parse(args)) return 0;
+  const int problems = parser.get_int("problems");
+  const int focal_problems = parser.get_int("focal-problems");
+  const int reps = parser.get_int("fps-reps");
+  const int seed_arg = parser.get_int("seed");
+  if (problems < 1 || focal_problems < 0 || reps < 1 || seed_arg < 0)
+    throw UsageError("--problems and --fps-reps must be >= 1, --focal-problems and --seed >= 0");
+  const auto seed = std::uint64_t(seed_arg);
+  const bool json = parser.has("json");
+
+  std::vector<MethodRow> rows;
+  for (double outliers : {0.3, 0.6, 0.9}) {
+    rows.push_back(run_method("trafficloc LO-RANSAC (P3P) + LM", outliers, problems, seed,
+                              [](const SyntheticPnpProblem& p, std::uint64_t s) {
+                                return estimate_pose(p.pixels, p.points, p.K,
+                                                     {.estimator = PnpEstimator::lo_ransac,
+                                                      .seed = s});
+                              }));
+    rows.push_back(run_method("trafficloc EPnP-RANSAC (OpenCV) + LM", outliers, problems, seed,
+                              [](const SyntheticPnpProblem& p, std::uint64_t s) {
+                                return estimate_pose(p.pixels, p.points, p.K,
+                                                     {.estimator = PnpEstimator::opencv_epnp,
+                                                      .seed = s});
+                              }));
+    rows.push_back(run_method("OpenCV solvePnPRansac, defaults", outliers, problems, seed,
+                              [](const SyntheticPnpProblem& p, std::uint64_t s) {
+                                return estimate_pose_opencv_defaults(p.pixels, p.points, p.K, s);
+                              }));
+    if (focal_problems > 0)
+      rows.push_back(run_method("trafficloc unknown focal", outliers, focal_problems, seed,
+                                [](const SyntheticPnpProblem& p, std::uint64_t s) {
+                                  FocalSearchOptions fo;
+                                  fo.pnp.seed = s;
+                                  return estimate_pose_unknown_focal(p.pixels, p.points,
+                                                                     p.K.width, p.K.height, fo)
+                                      .pose;
+                                }));
+  }
+
+  // FPS on a tile-like cloud: 20480 points in a 50 m x 50 m x 10 m box.
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::uniform_real_distribution<float> u(0.f, 1.f);
+  std::vector<Eigen::Vector3f> cloud(20480);
+  for (auto& p : cloud) p = {50.f * u(rng), 50.f * u(rng), 10.f * u(rng)};
+  std::vector<FpsRow> fps_rows = {time_fps(cloud, 1280, reps), time_fps(cloud, 512, reps)};
+
+  if (json) {
+    nlohmann::json out;
+    out["pnp"] = nlohmann::json::array();
+    for (const auto& r : rows) {
+      nlohmann::json j = {{"method", r.method},
+                          {"outlier_ratio", r.outliers},
+                          {"problems", r.problems},
+                          {"success_rate", double(r.successes) / r.problems},
+                          {"median_rre_deg", std::isfinite(r.median_rre_deg) ? r.median_rre_deg : -1},
+                          {"median_rte_m", std::isfinite(r.median_rte_m) ? r.median_rte_m : -1},
+                          {"median_time_ms", r.median_ms}};
+      if (r.median_focal_error_pct >= 0)
+        j["median_focal_error_pct"] =
+            std::isfinite(r.median_focal_error_pct) ? r.median_focal_error_pct : -1;
+      out["pnp"].push_back(j);
+    }
+    out["pnp_setup"] = {{"matches", 1000}, {"pixel_noise", 1.0}, {"image", "1920x1080, hfov 90"},
+                        {"success", "RRE_euler < 1 deg and RTE < 0.1 m"},
+                        {"failed_solves", "count as infinite error (-1 in JSON when the median is)"}};
+    out["fps"] = nlohmann::json::array();
+    for (const auto& f : fps_rows)
+      out["fps"].push_back({{"points", f.points},
+                            {"centres", f.centres},
+                            {"trafficloc_ms", f.ours_ms},
+                            {"pcl_ms", f.pcl_ms},
+                            {"speedup_vs_pcl", f.pcl_ms / f.ours_ms},
+                            {"identical_selection", f.identical}});
+    std::cout << out.dump(2) << "\n";
+    return 0;
+  }
+
+  std::cout << "PnP: 1000 matches, 1 px noise, 1920x1080 hfov 90, seeded problems; success = "
+               "RRE (Euler sum) < 1 deg and RTE < 0.1 m; failures count as infinite error\n\n";
+  std::cout << format("| %-8s | %-38s | %8s | %7s | %14s | %12s | %11s | %9s |\n", "outliers",
+                      "method", "problems", "success", "median RRE deg", "median RTE m",
+                      "median ms", "focal err");
+  std::cout << "|---:|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& r : rows)
+    std::cout << format("| %7.0f%% | %-38s | %8d | %6.0f%% | %14s | %12s | %11.1f | %9s |\n",
+                        100 * r.outliers, r.method.c_str(), r.problems,
+                        100.0 * r.successes / r.problems, num(r.median_rre_deg, "%.4f").c_str(),
+                        num(r.median_rte_m, "%.4f").c_str(), r.median_ms,
+                        r.median_focal_error_pct < 0
+                            ? "-"
+                            : (num(r.median_focal_error_pct, "%.2f") + "%").c_str());
+  std::cout << "\nFarthest point sampling (one core, median of " << reps
+            << " runs, same start point)\n\n";
+  std::cout << "| points | centres | trafficloc ms | PCL ms | speed-up | same selection |\n"
+               "|---:|---:|---:|---:|---:|---|\n";
+  for (const auto& f : fps_rows)
+    std::cout << format("| %d | %d | %.2f | %.2f | %.1fx | %s |\n", f.points, f.centres,
+                        f.ours_ms, f.pcl_ms, f.pcl_ms / f.ours_ms, f.identical ? "yes" : "no");
+  return 0;
+}
+
+}  // namespace
+
+TRAFFICLOC_COMMAND(bench_pose, "bench pose",
+                   "PnP-RANSAC and FPS on synthetic problems vs OpenCV and PCL", run_bench_pose);
+
+}  // namespace trafficloc::cli
