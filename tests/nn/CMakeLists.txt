@@ -1,0 +1,3 @@
+trafficloc_add_test(test_nn
+  SOURCES test_layers.cpp test_transformer_training.cpp
+  LIBS trafficloc::nn trafficloc::tensor trafficloc::cpu trafficloc::vk Eigen3::Eigen)

@@ -1,0 +1,60 @@
+// Layers against direct compositions of the ops, the schedules, and no-grad inference.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/nn/layers.hpp"
+#include "trafficloc/nn/schedule.hpp"
+#include "trafficloc/tensor/ops.hpp"
+
+namespace trafficloc::nn {
+namespace {
+
+using namespace tensor;
+
+TEST(Layers, LinearIsXWtPlusB) {
+  cpu::CpuBackend be(1);
+  Linear lin(be, 3, 2, 7);
+  const std::vector<float> w = lin.weight.to_host();
+  for (float v : w) EXPECT_LE(std::abs(v), 1.f / std::sqrt(3.f));
+  const std::vector<float> xv{1, 2, 3};
+  Tensor x = Tensor::from_host(be, {1, 3}, std::span<const float>(xv));
+  const std::vector<float> y = lin(x).to_host();
+  for (int o = 0; o < 2; ++o) EXPECT_NEAR(y[o], w[o * 3] + 2 * w[o * 3 + 1] + 3 * w[o * 3 + 2], 1e-6);
+  EXPECT_EQ(lin.parameters().size(), 2u);
+  clear_tape();
+}
+
+TEST(Layers, SameSeedSameWeights) {
+  cpu::CpuBackend be(1);
+  EXPECT_EQ(Linear(be, 5, 4, 3).weight.to_host(), Linear(be, 5, 4, 3).weight.to_host());
+  EXPECT_NE(Linear(be, 5, 4, 3).weight.to_host(), Linear(be, 5, 4, 4).weight.to_host());
+}
+
+TEST(Layers, InferenceUnderNoGradRecordsNothing) {
+  cpu::CpuBackend be(1);
+  TransformerLayer layer(be, 8, 2, 16, true, 1);
+  EXPECT_EQ(layer.parameters().size(), 6u + 8u + 8u + 4u);  // 3 norms, 2 attentions, MLP
+  Tensor x = Tensor::full(be, {1, 3, 8}, 0.1), c = Tensor::full(be, {1, 4, 8}, -0.2);
+  NoGradGuard ng;
+  Tensor y = layer(x, c);
+  EXPECT_EQ(y.shape(), (Shape{1, 3, 8}));
+  EXPECT_EQ(tape_size(), 0u);
+  EXPECT_THROW(layer(x), Error);  // cross-attention without a context
+}
+
+TEST(Schedule, StepDecayAndWarmup) {
+  EXPECT_FLOAT_EQ(step_decay_lr(5e-4f, 0, 5, 0.5f), 5e-4f);
+  EXPECT_FLOAT_EQ(step_decay_lr(5e-4f, 4, 5, 0.5f), 5e-4f);
+  EXPECT_FLOAT_EQ(step_decay_lr(5e-4f, 5, 5, 0.5f), 2.5e-4f);
+  EXPECT_FLOAT_EQ(step_decay_lr(5e-4f, 12, 5, 0.5f), 1.25e-4f);
+  EXPECT_FLOAT_EQ(warmup_lr(1.f, 0, 4), 0.25f);
+  EXPECT_FLOAT_EQ(warmup_lr(1.f, 3, 4), 1.f);
+  EXPECT_FLOAT_EQ(warmup_lr(1.f, 10, 4), 1.f);
+  EXPECT_THROW(step_decay_lr(1.f, 1, 0, 0.5f), Error);
+}
+
+}  // namespace
+}  // namespace trafficloc::nn
