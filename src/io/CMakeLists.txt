@@ -3,5 +3,6 @@ trafficloc_add_module(io
   SOURCES
     image_io.cpp
     dataset_format.cpp
+    dataset.cpp
   PUBLIC_LIBS trafficloc::geometry Eigen3::Eigen
   PRIVATE_LIBS opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)

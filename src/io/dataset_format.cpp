@@ -1,0 +1,220 @@
+#include "trafficloc/io/dataset_format.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "trafficloc/core/error.hpp"
+
+namespace trafficloc::io {
+
+using nlohmann::json;
+
+namespace {
+
+json pose_json(const Pose& p) {
+  const Eigen::Matrix4d m = p.matrix();
+  json rows = json::array();
+  for (int r = 0; r < 4; ++r) rows.push_back({m(r, 0), m(r, 1), m(r, 2), m(r, 3)});
+  return rows;
+}
+
+template <class T>
+T field(const json& j, const char* key, const std::string& where) {
+  TL_CHECK(j.is_object() && j.contains(key), where << ": missing field '" << key << "'");
+  try {
+    return j.at(key).get<T>();
+  } catch (const json::exception& e) {
+    TL_CHECK(false, where << ": field '" << key << "' has the wrong type (" << e.what() << ")");
+  }
+  return T{};
+}
+
+Pose pose_from(const json& j, const std::string& where) {
+  TL_CHECK(j.is_array() && j.size() == 4, where << ": T_cam_world must be a 4x4 array");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    TL_CHECK(j[r].is_array() && j[r].size() == 4, where << ": T_cam_world must be a 4x4 array");
+    for (int c = 0; c < 4; ++c) {
+      TL_CHECK(j[r][c].is_number(), where << ": T_cam_world has a non-number");
+      m(r, c) = j[r][c].get<double>();
+    }
+  }
+  const Pose p = Pose::from_matrix(m);
+  TL_CHECK((p.R * p.R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-6 && p.R.determinant() > 0,
+           where << ": T_cam_world's rotation is not a rotation");
+  return p;
+}
+
+json vec_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+json vec_json(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
+
+template <class V>
+V vec_from(const json& j, const std::string& where) {
+  TL_CHECK(j.is_array() && j.size() == 3, where << ": expected a 3-vector");
+  return V(j[0].get<typename V::Scalar>(), j[1].get<typename V::Scalar>(), j[2].get<typename V::Scalar>());
+}
+
+json read_json(const std::string& path) {
+  std::ifstream in(path);
+  TL_CHECK(in.good(), "cannot open " << path);
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    TL_CHECK(false, path << ": not valid JSON (" << e.what() << ")");
+  }
+  return {};
+}
+
+void write_json(const std::string& path, const json& j) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    TL_CHECK(out.good(), "cannot write " << tmp);
+    out << j.dump(1) << "\n";
+    TL_CHECK(out.good(), "cannot write " << tmp);
+  }
+  // Atomic replace: a reader never sees a half-written index.
+  TL_CHECK(std::rename(tmp.c_str(), path.c_str()) == 0, "cannot rename " << tmp << " to " << path);
+}
+
+void check_version(const json& j, const std::string& path) {
+  const int v = field<int>(j, "format_version", path);
+  TL_CHECK(v == kDatasetFormatVersion,
+           path << ": dataset format version " << v << ", this build reads version " << kDatasetFormatVersion);
+}
+
+}  // namespace
+
+void write_dataset_index(const std::string& path, const DatasetIndex& idx) {
+  json j;
+  j["format_version"] = idx.format_version;
+  j["generator"] = idx.generator;
+  j["generator_version"] = idx.generator_version;
+  j["preset"] = idx.preset;
+  j["seed"] = idx.seed;
+  json styles = json::array();
+  for (const auto& [name, seen] : idx.styles) styles.push_back({{"name", name}, {"seen", seen}});
+  j["styles"] = styles;
+  json inter = json::array();
+  for (const auto& e : idx.intersections)
+    inter.push_back({{"name", e.name}, {"style", e.style}, {"role", e.role}, {"splits", e.splits}, {"images", e.images}});
+  j["intersections"] = inter;
+  j["splits"] = idx.splits;
+  j["settings"] = idx.settings_json.empty() ? json::object() : json::parse(idx.settings_json);
+  write_json(path, j);
+}
+
+DatasetIndex read_dataset_index(const std::string& path) {
+  const json j = read_json(path);
+  check_version(j, path);
+  DatasetIndex idx;
+  idx.format_version = field<int>(j, "format_version", path);
+  idx.generator = field<std::string>(j, "generator", path);
+  idx.generator_version = field<std::string>(j, "generator_version", path);
+  idx.preset = field<std::string>(j, "preset", path);
+  idx.seed = field<std::uint64_t>(j, "seed", path);
+  for (const auto& s : field<json>(j, "styles", path))
+    idx.styles.emplace_back(field<std::string>(s, "name", path), field<bool>(s, "seen", path));
+  for (const auto& e : field<json>(j, "intersections", path)) {
+    DatasetEntry d;
+    d.name = field<std::string>(e, "name", path);
+    d.style = field<std::string>(e, "style", path);
+    d.role = field<std::string>(e, "role", path);
+    d.splits = field<std::vector<std::string>>(e, "splits", path);
+    d.images = field<std::size_t>(e, "images", path);
+    idx.intersections.push_back(d);
+  }
+  idx.splits = field<std::map<std::string, std::vector<std::string>>>(j, "splits", path);
+  if (j.contains("settings")) idx.settings_json = j["settings"].dump();
+  return idx;
+}
+
+void write_intersection_record(const std::string& path, const IntersectionRecord& r) {
+  json j;
+  j["format_version"] = r.format_version;
+  j["name"] = r.name;
+  j["style"] = r.style;
+  j["style_seen"] = r.style_seen;
+  j["role"] = r.role;
+  j["seed"] = r.seed;
+  j["map"] = {{"file", r.map}, {"points", r.map_points}, {"crop_min", vec_json(r.crop_min)},
+              {"crop_max", vec_json(r.crop_max)}, {"voxel_size", r.voxel_size},
+              {"lidar_rays", r.lidar_rays}, {"lidar_returns", r.lidar_returns}, {"drive_length_m", r.lidar_drive_m}};
+  json images = json::array();
+  for (const auto& im : r.images) {
+    images.push_back({{"image", im.image},
+                      {"depth", im.depth},
+                      {"split", im.split},
+                      {"index", im.index},
+                      {"capture_group", im.capture_group},
+                      {"intrinsics", {{"fx", im.K.fx}, {"fy", im.K.fy}, {"cx", im.K.cx}, {"cy", im.K.cy},
+                                      {"width", im.K.width}, {"height", im.K.height}}},
+                      {"T_cam_world", pose_json(im.T_cam_world)},
+                      {"position", vec_json(im.position)},
+                      {"height", im.height},
+                      {"yaw_deg", im.yaw_deg},
+                      {"pitch_deg", im.pitch_deg}});
+  }
+  j["images"] = images;
+  json tiles = json::array();
+  for (const auto& t : r.tiles)
+    tiles.push_back({{"index", t.index}, {"min_corner", vec_json(t.min_corner)}, {"size", t.size},
+                     {"points", t.points}, {"images", t.images}, {"fractions", t.fractions}});
+  j["tiles"] = tiles;
+  write_json(path, j);
+}
+
+IntersectionRecord read_intersection_record(const std::string& path) {
+  const json j = read_json(path);
+  check_version(j, path);
+  IntersectionRecord r;
+  r.name = field<std::string>(j, "name", path);
+  r.style = field<std::string>(j, "style", path);
+  r.style_seen = field<bool>(j, "style_seen", path);
+  r.role = field<std::string>(j, "role", path);
+  r.seed = field<std::uint64_t>(j, "seed", path);
+  const json m = field<json>(j, "map", path);
+  r.map = field<std::string>(m, "file", path);
+  r.map_points = field<std::size_t>(m, "points", path);
+  r.crop_min = vec_from<Eigen::Vector3f>(field<json>(m, "crop_min", path), path);
+  r.crop_max = vec_from<Eigen::Vector3f>(field<json>(m, "crop_max", path), path);
+  r.voxel_size = field<float>(m, "voxel_size", path);
+  r.lidar_rays = field<std::size_t>(m, "lidar_rays", path);
+  r.lidar_returns = field<std::size_t>(m, "lidar_returns", path);
+  r.lidar_drive_m = field<double>(m, "drive_length_m", path);
+  for (const auto& im : field<json>(j, "images", path)) {
+    ImageRecord rec;
+    const std::string where = path + " image " + std::to_string(r.images.size());
+    rec.image = field<std::string>(im, "image", where);
+    rec.depth = field<std::string>(im, "depth", where);
+    rec.split = field<std::string>(im, "split", where);
+    rec.index = field<int>(im, "index", where);
+    rec.capture_group = field<int>(im, "capture_group", where);
+    const json k = field<json>(im, "intrinsics", where);
+    rec.K = {field<double>(k, "fx", where), field<double>(k, "fy", where), field<double>(k, "cx", where),
+             field<double>(k, "cy", where), field<int>(k, "width", where), field<int>(k, "height", where)};
+    TL_CHECK(rec.K.valid(), where << ": invalid intrinsics");
+    rec.T_cam_world = pose_from(field<json>(im, "T_cam_world", where), where);
+    rec.position = vec_from<Eigen::Vector3d>(field<json>(im, "position", where), where);
+    rec.height = field<double>(im, "height", where);
+    rec.yaw_deg = field<double>(im, "yaw_deg", where);
+    rec.pitch_deg = field<double>(im, "pitch_deg", where);
+    r.images.push_back(rec);
+  }
+  for (const auto& t : field<json>(j, "tiles", path)) {
+    TileRecord tr;
+    tr.index = field<int>(t, "index", path);
+    tr.min_corner = vec_from<Eigen::Vector3f>(field<json>(t, "min_corner", path), path);
+    tr.size = field<float>(t, "size", path);
+    tr.points = field<std::size_t>(t, "points", path);
+    tr.images = field<std::vector<int>>(t, "images", path);
+    tr.fractions = field<std::vector<double>>(t, "fractions", path);
+    TL_CHECK(tr.images.size() == tr.fractions.size(), path << ": tile " << tr.index << " images/fractions differ in length");
+    for (int i : tr.images)
+      TL_CHECK(i >= 0 && std::size_t(i) < r.images.size(), path << ": tile " << tr.index << " lists image " << i);
+    r.tiles.push_back(tr);
+  }
+  return r;
+}
+
+}  // namespace trafficloc::io

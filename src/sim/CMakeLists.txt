@@ -15,5 +15,9 @@ trafficloc_add_module(sim
     shading.cpp
     renderer.cpp
     lidar.cpp
+    capture_protocol.cpp
+    tile_association.cpp
+    dataset_generator.cpp
+    preview.cpp
   PUBLIC_LIBS trafficloc::io trafficloc::geometry Eigen3::Eigen
   PRIVATE_LIBS embree Threads::Threads opencv_core opencv_imgproc nlohmann_json::nlohmann_json)

@@ -93,8 +93,9 @@ void build_median(BuildContext& ctx, const RoadArm& arm) {
   wall(ctx.mesh, p(s0, half), p(s1, half), 0, h, curb);
   wall(ctx.mesh, p(s0, -half), p(s0, half), 0, h, curb);
   for (float s = s0 + 6.f; s < 70.f; s += 12.f) {
-    add_tree(ctx.mesh, p(s, 0), h, float(ctx.rng.uniform(6, 9)), ctx.rng, ctx.new_object());
-    ObjectBox b{p(s, 0), {1.f, 1.f, 6.f}, 0, 0, 0};
+    const float th = float(ctx.rng.uniform(6, 9));
+    add_tree(ctx.mesh, p(s, 0), h, th, ctx.rng, ctx.new_object());
+    ObjectBox b{p(s, 0), {0.9f * th, 0.9f * th, th}, 0, 0, 0};
     ctx.footprints.add(b);
   }
 }
@@ -145,14 +146,14 @@ void build_island(BuildContext& ctx, const IntersectionScene& scene) {
   const float h = 0.2f;
   for (int k = 0; k < kSides; ++k) wall(ctx.mesh, ring[k], ring[(k + 1) % kSides], 0, h, curb);
   ctx.mesh.add_convex_polygon(ring, h, top);
-  // A monument: plinth and a column, or a large tree.
+  // A low monument and flower beds: nothing tall at the centre, where cameras are placed.
   const std::uint32_t mid = ctx.new_object();
-  if (ctx.rng.chance(0.5)) {
-    const Surface stone = surface(Material::stone, {0.5f, 0.48f, 0.44f}, mid);
-    ctx.mesh.add_box({0, 0}, h, {3.f, 3.f, 1.5f}, 0.3f, stone);
-    ctx.mesh.add_prism({0, 0}, h + 1.5f, h + 1.5f + float(ctx.rng.uniform(4, 9)), 0.6f, 10, stone);
-  } else {
-    add_tree(ctx.mesh, {0, 0}, h, 10.f, ctx.rng, mid);
+  const Surface stone = surface(Material::stone, {0.5f, 0.48f, 0.44f}, mid);
+  ctx.mesh.add_box({0, 0}, h, {2.4f, 2.4f, 1.0f}, 0.3f, stone);
+  ctx.mesh.add_prism({0, 0}, h + 1.0f, h + 3.0f, 0.35f, 8, stone);
+  for (int k = 0; k < 6; ++k) {
+    const float a = 6.2831853f * (k + 0.5f) / 6;
+    add_bush(ctx.mesh, 0.6f * r * Vector2f(std::cos(a), std::sin(a)), h, 1.2f, ctx.rng, ctx.new_object());
   }
   ctx.footprints.add({{0, 0}, {2 * r, 2 * r, 5}, 0, 0, id});
 }

@@ -148,7 +148,8 @@ void build_street_furniture(BuildContext& ctx, const IntersectionScene& scene,
           const Vector2f p = foot + s * u + lateral * n;
           if (!walk && ctx.rng.chance(0.35)) continue;
           const std::uint32_t id = ctx.new_object();
-          if (place(ctx, p, 0.8f, 8, id)) add_tree(ctx.mesh, p, z, float(ctx.rng.uniform(5, 10)), ctx.rng, id);
+          const float h = float(ctx.rng.uniform(5, 10));
+          if (place(ctx, p, 0.45f * h, h, id)) add_tree(ctx.mesh, p, z, h, ctx.rng, id);
         }
       }
       // A sign or two facing the traffic.
@@ -182,8 +183,9 @@ void build_street_furniture(BuildContext& ctx, const IntersectionScene& scene,
         const Vector2f p(float(ctx.rng.uniform(-80, 80)), float(ctx.rng.uniform(-80, 80)));
         if (!sec.in_lot(p, 1.5f)) continue;
         const std::uint32_t id = ctx.new_object();
-        if (!place(ctx, p, tree ? 1.0f : 0.6f, tree ? 8 : 1, id)) continue;
-        if (tree) add_tree(ctx.mesh, p, z, float(ctx.rng.uniform(5, 12)), ctx.rng, id);
+        const float h = tree ? float(ctx.rng.uniform(5, 12)) : 1.f;
+        if (!place(ctx, p, tree ? 0.45f * h : 0.6f, h, id)) continue;
+        if (tree) add_tree(ctx.mesh, p, z, h, ctx.rng, id);
         else add_bush(ctx.mesh, p, z, float(ctx.rng.uniform(0.8, 1.8)), ctx.rng, id);
       }
     };

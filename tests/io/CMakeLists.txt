@@ -1,0 +1,6 @@
+trafficloc_add_test(test_io
+  SOURCES
+    test_image_io.cpp
+    test_dataset_format.cpp
+  LIBS trafficloc::io
+  LABELS io)

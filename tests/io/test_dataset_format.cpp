@@ -1,0 +1,137 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/io/dataset.hpp"
+#include "trafficloc/io/dataset_format.hpp"
+
+namespace fs = std::filesystem;
+using namespace trafficloc;
+using namespace trafficloc::io;
+
+namespace {
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("trafficloc_fmt_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+IntersectionRecord sample_record() {
+  IntersectionRecord r;
+  r.name = "city_02";
+  r.style = "city";
+  r.role = "train";
+  r.seed = 0xfedcba9876543210ull;
+  r.map_points = 1234;
+  r.crop_min = {-50, -50, -5};
+  r.crop_max = {50, 50, 45};
+  r.lidar_rays = 99, r.lidar_returns = 77, r.lidar_drive_m = 321.5;
+  for (int i = 0; i < 3; ++i) {
+    ImageRecord im;
+    im.image = "images/train_000" + std::to_string(i) + ".png";
+    im.depth = "depth/train_000" + std::to_string(i) + ".png";
+    im.split = "train";
+    im.index = i;
+    im.capture_group = i / 2;
+    im.K = Intrinsics::from_hfov(512, 288, M_PI / 2);
+    im.T_cam_world.R = Eigen::AngleAxisd(0.3 * i + 0.1, Eigen::Vector3d(0.2, -0.5, 1).normalized()).toRotationMatrix();
+    im.T_cam_world.t = Eigen::Vector3d(1.0 / 3.0, -2.5 * i, 7.125);
+    im.position = im.T_cam_world.centre();
+    im.height = 7, im.yaw_deg = 45.0 * i, im.pitch_deg = 15;
+    r.images.push_back(im);
+  }
+  TileRecord t;
+  t.index = 0, t.min_corner = {-50, -50, 0}, t.size = 50, t.points = 1000, t.images = {0, 2}, t.fractions = {0.5, 0.75};
+  r.tiles.push_back(t);
+  return r;
+}
+
+}  // namespace
+
+TEST(DatasetFormat, IntersectionRecordRoundTripsExactly) {
+  const fs::path dir = temp_dir("rec");
+  const IntersectionRecord r = sample_record();
+  write_intersection_record((dir / "intersection.json").string(), r);
+  const IntersectionRecord b = read_intersection_record((dir / "intersection.json").string());
+  EXPECT_EQ(b.name, r.name);
+  EXPECT_EQ(b.seed, r.seed);  // 64-bit seeds survive JSON
+  EXPECT_EQ(b.map_points, r.map_points);
+  EXPECT_EQ(b.lidar_drive_m, r.lidar_drive_m);
+  ASSERT_EQ(b.images.size(), r.images.size());
+  for (std::size_t i = 0; i < r.images.size(); ++i) {
+    EXPECT_EQ(b.images[i].image, r.images[i].image);
+    EXPECT_EQ(b.images[i].capture_group, r.images[i].capture_group);
+    EXPECT_EQ(b.images[i].K.fx, r.images[i].K.fx);
+    EXPECT_EQ(b.images[i].K.cy, r.images[i].K.cy);
+    EXPECT_EQ((b.images[i].T_cam_world.matrix() - r.images[i].T_cam_world.matrix()).norm(), 0.0);
+    EXPECT_EQ(b.images[i].yaw_deg, r.images[i].yaw_deg);
+  }
+  ASSERT_EQ(b.tiles.size(), 1u);
+  EXPECT_EQ(b.tiles[0].images, r.tiles[0].images);
+  EXPECT_EQ(b.tiles[0].fractions, r.tiles[0].fractions);
+  fs::remove_all(dir);
+}
+
+TEST(DatasetFormat, DatasetIndexRoundTripsAndOpens) {
+  const fs::path dir = temp_dir("index");
+  DatasetIndex idx;
+  idx.generator_version = "9.9";
+  idx.preset = "small";
+  idx.seed = 42;
+  idx.styles = {{"city", true}, {"downtown", false}};
+  idx.intersections = {{"city_01", "city", "test", {"test", "test_hard"}, 576}};
+  idx.splits["T1-T7"] = {"city_01"};
+  idx.settings_json = R"({"a":1})";
+  write_dataset_index((dir / "dataset.json").string(), idx);
+  const Dataset ds(dir.string());
+  EXPECT_EQ(ds.index().seed, 42u);
+  EXPECT_EQ(ds.index().styles, idx.styles);
+  ASSERT_EQ(ds.index().intersections.size(), 1u);
+  EXPECT_EQ(ds.index().intersections[0].splits, (std::vector<std::string>{"test", "test_hard"}));
+  EXPECT_EQ(ds.index().splits.at("T1-T7"), std::vector<std::string>{"city_01"});
+  EXPECT_EQ(ds.index().settings_json, R"({"a":1})");
+  // The intersection folder is not there yet.
+  EXPECT_THROW(ds.intersection("city_01"), Error);
+  fs::remove_all(dir);
+}
+
+TEST(DatasetFormat, MalformedFilesGiveClearErrors) {
+  const fs::path dir = temp_dir("bad");
+  EXPECT_THROW(Dataset(dir.string()), Error);  // no dataset.json
+  {
+    std::ofstream(dir / "dataset.json") << "{ not json";
+  }
+  EXPECT_THROW(read_dataset_index((dir / "dataset.json").string()), Error);
+  {
+    std::ofstream(dir / "dataset.json") << R"({"format_version": 99})";
+  }
+  try {
+    read_dataset_index((dir / "dataset.json").string());
+    FAIL() << "expected a version error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("version 99"), std::string::npos) << e.what();
+  }
+  // A record whose pose is not a rotation, and one whose tile lists a missing image.
+  IntersectionRecord r = sample_record();
+  write_intersection_record((dir / "i.json").string(), r);
+  std::ifstream in(dir / "i.json");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  IntersectionRecord bad = r;
+  bad.images[0].T_cam_world.R(0, 0) = 2.0;
+  write_intersection_record((dir / "j.json").string(), bad);
+  EXPECT_THROW(read_intersection_record((dir / "j.json").string()), Error);
+  bad = r;
+  bad.tiles[0].images = {0, 7};
+  write_intersection_record((dir / "k.json").string(), bad);
+  EXPECT_THROW(read_intersection_record((dir / "k.json").string()), Error);
+  bad = r;
+  bad.images[1].K.fx = 0;
+  write_intersection_record((dir / "l.json").string(), bad);
+  EXPECT_THROW(read_intersection_record((dir / "l.json").string()), Error);
+  fs::remove_all(dir);
+}
