@@ -14,7 +14,6 @@ function(trafficloc_add_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE trafficloc_test_main ${ARG_LIBS})
   gtest_discover_tests(${name}
-    DISCOVERY_MODE PRE_TEST
     DISCOVERY_TIMEOUT 60
     PROPERTIES ENVIRONMENT "TRAFFICLOC_VALIDATION=1" LABELS "${ARG_LABELS}")
 endfunction()

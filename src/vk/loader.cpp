@@ -2,7 +2,10 @@
 
 #include <dlfcn.h>
 
+#include <cstdlib>
 #include <mutex>
+#include <string>
+#include <vector>
 
 #include "trafficloc/vk/error.hpp"
 
@@ -18,14 +21,18 @@ Api& api() { return g_api; }
 
 Api& load_global_api() {
   std::call_once(g_once, [] {
+    // TRAFFICLOC_VULKAN_LOADER names a loader in a non-standard place (some edge images).
+    std::vector<std::string> names = {"libvulkan.so.1", "libvulkan.so"};
+    if (const char* custom = std::getenv("TRAFFICLOC_VULKAN_LOADER"); custom && *custom) names = {custom};
     void* lib = nullptr;
-    for (const char* name : {"libvulkan.so.1", "libvulkan.so"}) {
-      lib = dlopen(name, RTLD_NOW | RTLD_LOCAL);
+    for (const auto& name : names) {
+      lib = dlopen(name.c_str(), RTLD_NOW | RTLD_LOCAL);
       if (lib) break;
     }
     if (!lib) {
-      g_load_error = "no Vulkan loader found (libvulkan.so.1): install libvulkan1 and a driver "
-                     "(mesa-vulkan-drivers provides the lavapipe CPU device), or use the CPU backend";
+      g_load_error = "no Vulkan loader found (" + names.front() +
+                     "): install libvulkan1 and a driver (mesa-vulkan-drivers provides the lavapipe "
+                     "CPU device), or use the CPU backend";
       return;
     }
     g_api.vkGetInstanceProcAddr =

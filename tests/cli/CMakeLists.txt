@@ -14,3 +14,9 @@ add_test(NAME cli.bench_gemm_json COMMAND ${cli} bench gemm --json --runs 1 --sh
 set_tests_properties(cli.bench_gemm_json PROPERTIES
   PASS_REGULAR_EXPRESSION "\"backend\": \"vulkan\".*\"backend\": \"cpu\""
   ENVIRONMENT "TRAFFICLOC_VALIDATION=1")
+add_test(NAME cli.no_vulkan_loader
+  COMMAND ${CMAKE_COMMAND} -E env TRAFFICLOC_VULKAN_LOADER=/nonexistent/libvulkan.so.1
+          ${expect} "no Vulkan loader found" ${cli} devices)
+add_test(NAME cli.no_vulkan_device
+  COMMAND ${CMAKE_COMMAND} -E env VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json
+          ${expect} "no Vulkan device|no Vulkan 1.2 driver" ${cli} bench gemm)
