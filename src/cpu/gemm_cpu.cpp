@@ -16,22 +16,35 @@ using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMa
 using ConstMap = Eigen::Map<const RowMat, Eigen::Unaligned, Eigen::OuterStride<>>;
 using Map = Eigen::Map<RowMat, Eigen::Unaligned, Eigen::OuterStride<>>;
 
-void one_product(const GemmDesc& d, const float* a, const float* b, float* c, const float* bias) {
+template <class MA, class MB, class MC>
+void product(const GemmDesc& d, const MA& A, const MB& B, MC& C) {
+  // beta = 0 assigns (one pass over C, like a plain Eigen product) and ignores what C held,
+  // even NaN, as BLAS does.
+  if (d.beta == 0.f) {
+    C.noalias() = d.alpha * A * B;
+    return;
+  }
+  if (d.beta != 1.f) C *= d.beta;
+  C.noalias() += d.alpha * A * B;
+}
+
+void one_product(const GemmDesc& d, const float* a, const float* b, float* c, const float* bias, int threads) {
   const int64_t lda = d.lda_or_dense(), ldb = d.ldb_or_dense(), ldc = d.ldc_or_dense();
   Map C(c, d.M, d.N, Eigen::OuterStride<>(ldc));
-  if (d.beta == 0.f)
-    C.setZero();  // beta = 0 ignores C, even NaN (BLAS semantics)
-  else if (d.beta != 1.f)
-    C *= d.beta;
-  if (d.K > 0) {
+  if (d.K == 0) {
+    if (d.beta == 0.f) C.setZero();
+    else C *= d.beta;
+  } else {
     ConstMap A(a, d.trans_a ? d.K : d.M, d.trans_a ? d.M : d.K, Eigen::OuterStride<>(lda));
     ConstMap B(b, d.trans_b ? d.N : d.K, d.trans_b ? d.K : d.N, Eigen::OuterStride<>(ldb));
-    if (!d.trans_a && !d.trans_b) C.noalias() += d.alpha * A * B;
-    else if (d.trans_a && !d.trans_b) C.noalias() += d.alpha * A.transpose() * B;
-    else if (!d.trans_a && d.trans_b) C.noalias() += d.alpha * A * B.transpose();
-    else C.noalias() += d.alpha * A.transpose() * B.transpose();
+    if (!d.trans_a && !d.trans_b) product(d, A, B, C);
+    else if (d.trans_a && !d.trans_b) product(d, A.transpose(), B, C);
+    else if (!d.trans_a && d.trans_b) product(d, A, B.transpose(), C);
+    else product(d, A.transpose(), B.transpose(), C);
   }
   if (d.bias == BiasMode::None && d.act == Activation::None) return;
+  const bool parallel = threads > 1 && d.M * d.N >= (1 << 16);
+#pragma omp parallel for num_threads(threads) schedule(static) if (parallel)
   for (int64_t m = 0; m < d.M; ++m) {
     float* row = c + m * ldc;
     const float row_bias = d.bias == BiasMode::PerRow ? bias[m] : 0.f;
@@ -72,11 +85,11 @@ void CpuBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSlice
 #pragma omp parallel for num_threads(threads_) schedule(static)
     for (int64_t i = 0; i < d.batch; ++i)
       one_product(d, pa + i * d.stride_a, pb + i * d.stride_b, pc + i * d.stride_c,
-                  pbias ? pbias + i * d.stride_bias : nullptr);
+                  pbias ? pbias + i * d.stride_bias : nullptr, 1);
   } else {
     for (int64_t i = 0; i < d.batch; ++i)
       one_product(d, pa + i * d.stride_a, pb + i * d.stride_b, pc + i * d.stride_c,
-                  pbias ? pbias + i * d.stride_bias : nullptr);
+                  pbias ? pbias + i * d.stride_bias : nullptr, threads_);
   }
 }
 
