@@ -12,6 +12,7 @@ trafficloc_add_module(pose
     metrics.cpp
     results_table.cpp
     synthetic.cpp
+    p3p.cpp
     opencv_baseline.cpp
   PUBLIC_LIBS Eigen3::Eigen trafficloc::core trafficloc::geometry
   PRIVATE_LIBS ${OpenCV_LIBS} nlohmann_json::nlohmann_json)

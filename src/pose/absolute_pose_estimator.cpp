@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>  // after Eigen
 
+#include "trafficloc/pose/p3p.hpp"
 #include "trafficloc/pose/refine.hpp"
 
 namespace trafficloc::detail {
@@ -53,27 +54,9 @@ AbsolutePoseEstimator::AbsolutePoseEstimator(const std::vector<Eigen::Vector2d>&
 
 void AbsolutePoseEstimator::minimal_solve(const std::uint32_t* sample,
                                           std::vector<Pose>& models) const {
-  // AP3P on normalised image coordinates (identity camera matrix).
-  std::vector<cv::Point3d> obj(3);
-  std::vector<cv::Point2d> img(3);
-  for (int k = 0; k < 3; ++k) {
-    const auto& X = points_[sample[k]];
-    const auto& b = bearings_[sample[k]];
-    obj[k] = {X.x(), X.y(), X.z()};
-    img[k] = {b.x(), b.y()};
-  }
-  std::vector<cv::Mat> rvecs, tvecs;
-  int solutions = 0;
-  try {
-    solutions = cv::solveP3P(obj, img, cv::Mat::eye(3, 3, CV_64F), cv::noArray(), rvecs, tvecs,
-                             cv::SOLVEPNP_AP3P);
-  } catch (const cv::Exception&) {
-    return;  // a degenerate sample
-  }
-  for (int s = 0; s < solutions; ++s) {
-    Pose pose = from_cv(rvecs[s], tvecs[s]);
-    if (pose.R.allFinite() && pose.t.allFinite()) models.push_back(pose);
-  }
+  const Eigen::Vector3d b[3] = {bearings_[sample[0]], bearings_[sample[1]], bearings_[sample[2]]};
+  const Eigen::Vector3d X[3] = {points_[sample[0]], points_[sample[1]], points_[sample[2]]};
+  solve_p3p(b, X, models);
 }
 
 double AbsolutePoseEstimator::score(const Pose& model, std::size_t& inlier_count) const {

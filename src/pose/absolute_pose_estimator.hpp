@@ -1,5 +1,5 @@
 #pragma once
-// The RANSAC estimator of an absolute pose with known intrinsics: P3P minimal solutions,
+// The RANSAC estimator of an absolute pose with known intrinsics: P3P minimal solutions (p3p.hpp),
 // MSAC scoring on the reprojection error, and Levenberg-Marquardt on the inliers as the local
 // optimisation.
 #include <Eigen/Core>

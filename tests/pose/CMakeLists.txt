@@ -3,5 +3,6 @@ trafficloc_add_test(test_pose
     test_pnp.cpp
     test_focal.cpp
     test_metrics.cpp
+    test_p3p.cpp
   LIBS trafficloc::pose nlohmann_json::nlohmann_json
   LABELS pose)
