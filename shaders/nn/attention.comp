@@ -15,8 +15,11 @@ layout(std430, binding = 3) writeonly buffer O { REAL o[]; };
 layout(std430, binding = 4) writeonly buffer L { REAL lse[]; };
 layout(push_constant) uniform P { uint Lq, Lk, H, C, q_off, k_off, v_off, o_off, l_off; float scale; } p;
 void main() {
-  uint qi = gl_GlobalInvocationID.x, h = gl_GlobalInvocationID.y, b = gl_GlobalInvocationID.z;
-  if (qi >= p.Lq) return;
+  // h and b come from the workgroup id so that the compiler sees K/V addresses as uniform
+  // (scalar loads + broadcast instead of gathers); out-of-range lanes compute a clamped row.
+  uint h = gl_WorkGroupID.y, b = gl_WorkGroupID.z;
+  uint q_row = gl_GlobalInvocationID.x;
+  uint qi = min(q_row, p.Lq - 1u);
   float qv[HEAD_DIM];
   float acc[HEAD_DIM];
   uint qb = p.q_off + (b * p.Lq + qi) * p.C + h * HEAD_DIM;
@@ -44,6 +47,7 @@ void main() {
     }
     m = bm;
   }
+  if (q_row >= p.Lq) return;
   float inv = 1.0 / l;
   uint ob = p.o_off + (b * p.Lq + qi) * p.C + h * HEAD_DIM;
   for (uint d = 0u; d < HEAD_DIM; ++d) o[ob + d] = STORE(acc[d] * inv);

@@ -45,6 +45,9 @@ std::vector<OpCase> op_cases() {
   c.push_back({"linear_nobias", {{1, 7}, {5, 7}}, [](const Ts& x) { return Ts{linear(x[0], x[1])}; }});
   c.push_back({"attention", {{2, 5, 6}, {2, 7, 6}, {2, 7, 6}},
                [](const Ts& x) { return Ts{attention(x[0], x[1], x[2], 2).out}; }, 1.5, 5e-5});
+  // Head dimension 4: the texel-buffer variant of the fused kernel on Vulkan (3 above: storage).
+  c.push_back({"attention_d4", {{2, 9, 8}, {2, 17, 8}, {2, 17, 8}},
+               [](const Ts& x) { return Ts{attention(x[0], x[1], x[2], 2).out}; }, 1.5, 5e-5});
   c.push_back({"attention_logits", {{1, 3, 6}, {1, 1, 6}, {1, 1, 6}},
                [](const Ts& x) {
                  AttentionResult r = attention(x[0], x[1], x[2], 2, {1});

@@ -1,4 +1,7 @@
-// Vulkan kernels for attention: the fused forward and the two elementwise backward steps.
+// Vulkan kernels for attention: the fused forward (texel-buffer or storage-buffer loads) and
+// the two elementwise backward steps.
+#include <algorithm>
+
 #include "dispatch.hpp"
 #include "vulkan_kernels.hpp"
 
@@ -8,12 +11,27 @@ void VulkanKernels::attention_forward(const Tensor& q, const Tensor& k, const Te
                                       const Tensor& o, const Tensor& lse, int64_t B, int64_t Lq,
                                       int64_t Lk, int64_t H, int64_t D, float scale) {
   TL_CHECK(D <= 256, "attention: head dimension " << D << " above the fused kernel's 256");
-  struct { uint32_t Lq, Lk, H, C, q_off, k_off, v_off, o_off, l_off; float scale; } p{
-      u32(Lq), u32(Lk), u32(H), u32(H * D), off(q), off(k), off(v), off(o), off(lse), scale};
   TL_CHECK(B <= 65535 && H <= 65535, "attention: too many batches or heads for one dispatch");
+  vk::Context& ctx = context_of(q);
+  const int64_t C = H * D;
+  const uint32_t gx = u32((Lq + 15) / 16);
+  // Texel-buffer loads of K and V where the layout allows it and the device's texel-buffer
+  // limit covers the buffers; storage-buffer loads otherwise.
+  const uint64_t texels = std::max(k.buffer()->size_bytes(), v.buffer()->size_bytes()) / 16;
+  const bool texel = D % 4 == 0 && k.offset() % 4 == 0 && v.offset() % 4 == 0 &&
+                     texels <= ctx.device().max_texel_buffer_elements;
+  if (texel) {
+    struct { uint32_t Lq, Lk, H, C, q_off, k_off4, v_off4, o_off, l_off; float scale; } p{
+        u32(Lq), u32(Lk), u32(H), u32(C), off(q), u32(k.offset() / 4), u32(v.offset() / 4), off(o), off(lse), scale};
+    ctx.dispatch(vk::Kernel{"nn/attention_texel", {u32(D)}},
+                 {rd(q), vk::texel_in(BufferSlice(k.buffer(), 0)), vk::texel_in(BufferSlice(v.buffer(), 0)), wr(o), wr(lse)},
+                 p, gx, u32(H), u32(B));
+    return;
+  }
+  struct { uint32_t Lq, Lk, H, C, q_off, k_off, v_off, o_off, l_off; float scale; } p{
+      u32(Lq), u32(Lk), u32(H), u32(C), off(q), off(k), off(v), off(o), off(lse), scale};
   // The head dimension is a specialization constant: registers for q and the accumulator.
-  context_of(q).dispatch(vk::Kernel{"nn/attention", {u32(D)}}, {rd(q), rd(k), rd(v), wr(o), wr(lse)}, p,
-                         u32((Lq + 15) / 16), u32(H), u32(B));
+  ctx.dispatch(vk::Kernel{"nn/attention", {u32(D)}}, {rd(q), rd(k), rd(v), wr(o), wr(lse)}, p, gx, u32(H), u32(B));
 }
 
 void VulkanKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t H, int64_t Lq,

@@ -1,0 +1,238 @@
+// `trafficloc bench ops`: the network's heavy ops on the Vulkan device and on the CPU backend,
+// side by side in one run: fused attention (forward, backward), one fusion block (forward,
+// forward + backward), conv2d, depthwise conv2d, and cosine similarity + window soft-argmax.
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <random>
+
+#include "args.hpp"
+#include "bench_util.hpp"
+#include "command.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/nn/layers.hpp"
+#include "trafficloc/tensor/ops.hpp"
+#include "trafficloc/vk/vulkan_backend.hpp"
+
+namespace trafficloc::cli {
+namespace {
+
+using namespace tensor;
+
+Tensor random_tensor(Backend& be, Shape shape, uint32_t seed, bool grad = false) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  std::vector<float> v(static_cast<std::size_t>(numel_of(shape)));
+  for (float& x : v) x = u(rng);
+  Tensor t = Tensor::from_host(be, std::move(shape), std::span<const float>(v));
+  if (grad) t.requires_grad_();
+  return t;
+}
+
+// One benchmark: `prepare` builds inputs on a backend and returns the timed step; the step
+// may return work done before the timed part (e.g. the forward of a backward benchmark) by
+// calling `mark()` when the timed part starts.
+struct Workload {
+  std::string name;
+  std::string what;
+  double flops = 0;  // per run; 0 for memory-bound ops (then bytes)
+  double bytes = 0;
+  std::function<std::function<void(const std::function<void()>& mark)>(Backend&)> prepare;
+};
+
+constexpr int64_t kHeads = 4, kQ = 576, kK = 512, kDim = 256, kHeadDim = 64;
+
+double attention_flops(int64_t lq, int64_t lk, int64_t c) { return 4.0 * double(lq) * double(lk) * double(c); }
+
+// Fusion block: image tokens attend to themselves and to the points, points likewise to the image.
+double layer_flops(int64_t lx, int64_t lc, int64_t c, int64_t hidden) {
+  const double proj = 2.0 * double(c) * double(c);
+  return 4 * proj * lx + attention_flops(lx, lx, c)                    // self
+         + 2 * proj * lx + 2 * proj * lc + attention_flops(lx, lc, c)  // cross
+         + 2.0 * 2.0 * double(lx) * double(c) * double(hidden);        // MLP
+}
+
+std::vector<Workload> workloads() {
+  std::vector<Workload> w;
+  const double att = attention_flops(kQ, kK, kHeads * kHeadDim);
+  w.push_back({"attention_fwd", "fused attention, 4 heads, 576 q, 512 k, d 64", att, 0, [](Backend& be) {
+                 auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1), k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2),
+                      v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3);
+                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                   NoGradGuard ng;
+                   attention(q, k, v, kHeads);
+                 });
+               }});
+  w.push_back({"attention_bwd", "its backward (recomputed P, 5 GEMMs)", 1.25 * att, 0, [](Backend& be) {
+                 auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1, true),
+                      k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2, true),
+                      v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3, true);
+                 auto g = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 4);
+                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>& mark) {
+                   Tensor o = attention(q, k, v, kHeads).out;
+                   o.backend().finish();
+                   mark();
+                   backward(o, g);
+                 });
+               }});
+  const int64_t hidden = 2 * kDim;
+  const double block = layer_flops(kQ, kK, kDim, hidden) + layer_flops(kK, kQ, kDim, hidden);
+  auto fusion = [hidden](bool train) {
+    return [hidden, train](Backend& be) {
+      auto img_layer = std::make_shared<nn::TransformerLayer>(be, kDim, kHeads, hidden, true, 10);
+      auto pts_layer = std::make_shared<nn::TransformerLayer>(be, kDim, kHeads, hidden, true, 50);
+      auto img = random_tensor(be, {1, kQ, kDim}, 5), pts = random_tensor(be, {1, kK, kDim}, 6);
+      return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+        if (!train) {
+          NoGradGuard ng;
+          Tensor a = (*img_layer)(img, pts);
+          (*pts_layer)(pts, a);
+          return;
+        }
+        Tensor a = (*img_layer)(img, pts);
+        Tensor b = (*pts_layer)(pts, a);
+        backward({{a, Tensor()}, {b, Tensor()}});
+      });
+    };
+  };
+  w.push_back({"fusion_fwd", "fusion block fwd (self+cross both ways, C 256, 576 + 512 tokens)", block, 0, fusion(false)});
+  w.push_back({"fusion_fwd_bwd", "fusion block fwd + bwd", 3 * block, 0, fusion(true)});
+  const int64_t H = 144, W = 256;
+  w.push_back({"conv2d_3x3", "conv2d 3x3 64->64 at 144x256 (im2col + GEMM)", 2.0 * 64 * 64 * 9 * H * W, 0, [](Backend& be) {
+                 auto x = random_tensor(be, {1, 64, H, W}, 7), wt = random_tensor(be, {64, 64, 3, 3}, 8), b = random_tensor(be, {64}, 9);
+                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                   NoGradGuard ng;
+                   conv2d(x, wt, b, 1, 1);
+                 });
+               }});
+  w.push_back({"depthwise_3x3", "depthwise 3x3 at 144x256x96", 0, 2.0 * 96 * H * W * 4, [](Backend& be) {
+                 auto x = random_tensor(be, {1, 96, H, W}, 10), wt = random_tensor(be, {96, 1, 3, 3}, 11), b = random_tensor(be, {96}, 12);
+                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                   NoGradGuard ng;
+                   depthwise_conv2d(x, wt, b, 1, 1);
+                 });
+               }});
+  w.push_back({"cosine_window_argmax", "cosine sim 512 x (18x32x256) + window soft-argmax r=2",
+               2.0 * 512 * 18 * 32 * 256, 0, [](Backend& be) {
+                 auto v = random_tensor(be, {512, 256}, 13), f = random_tensor(be, {256, 18, 32}, 14);
+                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                   NoGradGuard ng;
+                   window_soft_argmax(cosine_similarity_map(v, f), 2, 0.1f);
+                 });
+               }});
+  return w;
+}
+
+struct Timing {
+  double ms = 0, ms_wall = 0;
+};
+
+Timing time_workload(Backend& be, const Workload& w, int runs, vk::Context* ctx) {
+  auto step = w.prepare(be);
+  be.finish();
+  double t0 = 0;
+  auto mark = [&] {
+    if (ctx) ctx->profiler().reset();
+    t0 = now_ms();
+  };
+  // Warm-up: the first dispatch of each kernel pays its JIT compile on lavapipe.
+  mark();
+  step(mark);
+  be.finish();
+  clear_tape();
+  std::vector<double> wall, stamps;
+  for (int r = 0; r < runs; ++r) {
+    mark();
+    step(mark);
+    be.finish();
+    wall.push_back(now_ms() - t0);
+    if (ctx && ctx->profiling()) stamps.push_back(ctx->profiler().total_us() * 1e-3);
+    clear_tape();
+  }
+  Timing t;
+  t.ms_wall = median(wall);
+  t.ms = stamps.empty() ? t.ms_wall : median(stamps);
+  return t;
+}
+
+int run_bench_ops(const Args& args) {
+  ArgParser parser(
+      "Usage: trafficloc bench ops [options]\n\n"
+      "Times the network's heavy ops on the Vulkan device and on the CPU backend in one run.\n"
+      "Milliseconds are medians over --runs runs after one warm-up; Vulkan time is the sum of\n"
+      "the GPU timestamps of its dispatches (wall time next to it). GFLOP/s for compute-bound\n"
+      "ops, GB/s (input + output bytes) for memory-bound ones.",
+      {{"device", "Vulkan device index or name substring (default: TRAFFICLOC_DEVICE or the best one)", true, ""},
+       {"runs", "timed runs per op and backend", true, "5"},
+       {"threads", "CPU threads (0 = all)", true, "0"},
+       {"only", "comma-separated op names to run (default: all)", true, ""},
+       {"json", "print JSON instead of a table", false, ""},
+       {"profile", "write a Chrome trace of the Vulkan dispatches to this file and print the per-kernel table", true, ""}});
+  if (!parser.parse(args)) return 0;
+  const int runs = parser.get_int("runs");
+  if (runs < 1) throw UsageError("--runs must be >= 1");
+  const bool json = parser.has("json");
+  std::vector<Workload> all = workloads();
+  if (auto only = parser.value("only")) {
+    std::vector<Workload> keep;
+    std::size_t pos = 0;
+    while (pos <= only->size()) {
+      std::size_t end = only->find(',', pos);
+      if (end == std::string::npos) end = only->size();
+      const std::string name = only->substr(pos, end - pos);
+      auto it = std::find_if(all.begin(), all.end(), [&](const Workload& w) { return w.name == name; });
+      if (it == all.end()) {
+        std::string names;
+        for (const auto& w : all) names += " " + w.name;
+        throw UsageError("unknown op '" + name + "'; known:" + names);
+      }
+      keep.push_back(*it);
+      pos = end + 1;
+    }
+    all = keep;
+  }
+
+  vk::ContextOptions vo;
+  vo.device = parser.get("device");
+  vo.profiling = true;
+  vk::VulkanBackend vkb(vo);
+  cpu::CpuBackend cpub(parser.get_int("threads"));
+  vk::Profiler all_events;
+
+  nlohmann::json out = nlohmann::json::array();
+  if (!json)
+    std::cout << "vulkan: " << vkb.context().device().name << "\ncpu:    " << cpub.name() << "\n\n"
+              << format("%-22s %10s %10s %10s %10s %10s %8s  %s\n", "op", "vk ms", "vk wall", "vk rate", "cpu ms",
+                        "cpu rate", "vk/cpu", "what");
+  for (const Workload& w : all) {
+    const Timing tv = time_workload(vkb, w, runs, &vkb.context());
+    for (const auto& e : vkb.context().profiler().events()) all_events.add(e);
+    const Timing tc = time_workload(cpub, w, runs, nullptr);
+    const bool compute = w.flops > 0;
+    const double amount = compute ? w.flops * 1e-6 : w.bytes * 1e-6;  // per ms -> G/s
+    const char* unit = compute ? "GFLOP/s" : "GB/s";
+    if (json) {
+      out.push_back({{"op", w.name}, {"what", w.what}, {"backend", "vulkan"}, {"device", vkb.context().device().name},
+                     {"ms", tv.ms}, {"ms_wall", tv.ms_wall}, {"rate", amount / tv.ms}, {"unit", unit}});
+      out.push_back({{"op", w.name}, {"what", w.what}, {"backend", "cpu"}, {"device", cpub.name()},
+                     {"ms", tc.ms}, {"rate", amount / tc.ms}, {"unit", unit}});
+    } else {
+      std::cout << format("%-22s %10.3f %10.3f %10.1f %10.3f %10.1f %8.3f  %s (%s)\n", w.name.c_str(), tv.ms,
+                          tv.ms_wall, amount / tv.ms, tc.ms, amount / tc.ms, tc.ms / tv.ms, w.what.c_str(), unit);
+    }
+  }
+  if (json) std::cout << out.dump(2) << "\n";
+  else std::cout << "\nvk/cpu = CPU time / Vulkan time (above 1: Vulkan faster)\n";
+  if (auto path = parser.value("profile")) {
+    all_events.write_chrome_trace(*path);
+    (json ? std::cerr : std::cout) << "\n" << all_events.format_table() << "trace written to " << *path << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+TRAFFICLOC_COMMAND(bench_ops, "bench ops", "network op speed on Vulkan and the CPU backend", run_bench_ops);
+
+}  // namespace trafficloc::cli
