@@ -11,6 +11,7 @@
 layout(local_size_x_id = 0, local_size_y = 1, local_size_z = 1) in;
 layout(constant_id = 1) const int TM = 8;
 layout(constant_id = 2) const int TN4 = 4;
+layout(constant_id = 3) const int KU = 1;  // k4 steps per loop iteration
 
 layout(set = 0, binding = 2) buffer COut { float C[]; };
 layout(set = 0, binding = 3) readonly buffer BiasIn { float bias[]; };
@@ -49,7 +50,21 @@ void main() {
   [[unroll]] for (int i = 0; i < TM; ++i)
     [[unroll]] for (int j = 0; j < TN4; ++j) acc[i][j] = vec4(0.0);
 
-  for (int k4 = 0; k4 < p.K4; ++k4) {
+  int k4 = 0;
+  for (; k4 + KU <= p.K4; k4 += KU) {
+    [[unroll]] for (int u = 0; u < KU; ++u) {
+      vec4 a[TM];
+      [[unroll]] for (int i = 0; i < TM; ++i) a[i] = LOAD_A(a_row[i] + k4 + u);
+      [[unroll]] for (int kk = 0; kk < 4; ++kk) {
+        const int brow = (4 * (k4 + u) + kk) * p.ldb4;
+        vec4 b[TN4];
+        [[unroll]] for (int j = 0; j < TN4; ++j) b[j] = LOAD_B(brow + b_col[j]);
+        [[unroll]] for (int i = 0; i < TM; ++i)
+          [[unroll]] for (int j = 0; j < TN4; ++j) acc[i][j] = fma(vec4(a[i][kk]), b[j], acc[i][j]);
+      }
+    }
+  }
+  for (; k4 < p.K4; ++k4) {
     vec4 a[TM];
     [[unroll]] for (int i = 0; i < TM; ++i) a[i] = LOAD_A(a_row[i] + k4);
     [[unroll]] for (int kk = 0; kk < 4; ++kk) {

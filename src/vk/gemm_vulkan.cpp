@@ -1,6 +1,9 @@
 // GEMM on Vulkan: packs operands that are not already in the kernel's layout, then runs the
 // register-blocked kernel (texel-buffer or storage-buffer loads). See shaders/common/linalg_gemm.glsl.
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/vk/vulkan_backend.hpp"
@@ -9,8 +12,26 @@ namespace trafficloc::vk {
 
 namespace {
 
-// Tile of one invocation: TM rows x 4*TN4 columns; LANES invocations along N per workgroup.
-constexpr uint32_t kLanes = 8, kTM = 8, kTN4 = 4;
+// Tile of one invocation: TM rows x 4*TN4 columns; LANES invocations along N per workgroup;
+// KU texel steps of K per loop iteration. 16 x 8 outputs per invocation measured best on
+// lavapipe (llvmpipe runs the 8 lanes as one 256-bit SIMD thread). TRAFFICLOC_GEMM_TILE=
+// "lanes,tm,tn4,ku" overrides it, for tuning on other devices.
+struct Tile {
+  uint32_t lanes = 8, tm = 16, tn4 = 2, ku = 1;
+};
+
+Tile gemm_tile() {
+  Tile t;
+  if (const char* e = std::getenv("TRAFFICLOC_GEMM_TILE")) {
+    Tile o;
+    if (std::sscanf(e, "%u,%u,%u,%u", &o.lanes, &o.tm, &o.tn4, &o.ku) == 4 && o.lanes && o.tm && o.tn4 && o.ku &&
+        o.lanes <= 1024 && o.tm <= 64 && o.tn4 <= 16 && o.ku <= 16)
+      t = o;
+    else
+      throw Error(std::string("TRAFFICLOC_GEMM_TILE must be 'lanes,tm,tn4,ku' (e.g. 8,16,2,1), got '") + e + "'");
+  }
+  return t;
+}
 
 struct GemmPush {
   int32_t M, N, K4, N4;
@@ -145,14 +166,15 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
   }
   const bool texel = gemm_variant() == GemmVariant::Texel;
   const BindAs as = texel ? BindAs::UniformTexelRGBA32F : BindAs::StorageBuffer;
+  const Tile tile = gemm_tile();
   const Binding bindings[] = {
       {A.slice, 0, Access::Read, as},
       {B.slice, 0, Access::Read, as},
       {c_base, 0, d.beta != 0.f ? Access::ReadWrite : Access::Write, BindAs::StorageBuffer},
       {bias_base, 0, Access::Read, BindAs::StorageBuffer},
   };
-  const Kernel kernel{texel ? "linalg/gemm_texel" : "linalg/gemm_storage", {kLanes, kTM, kTN4}};
-  const uint32_t gx = uint32_t(ceil_div(N4, kLanes * kTN4)), gy = uint32_t(ceil_div(d.M, kTM));
+  const Kernel kernel{texel ? "linalg/gemm_texel" : "linalg/gemm_storage", {tile.lanes, tile.tm, tile.tn4, tile.ku}};
+  const uint32_t gx = uint32_t(ceil_div(N4, tile.lanes * tile.tn4)), gy = uint32_t(ceil_div(d.M, tile.tm));
   ctx.dispatch(kernel, bindings, &push, sizeof push, gx, gy, uint32_t(d.batch));
 }
 

@@ -5,8 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <cstring>
 #include <numeric>
+#include <set>
 
+#include "trafficloc/vk/shader_registry.hpp"
 #include "trafficloc/vk/validation.hpp"
 #include "trafficloc/vk/vulkan_backend.hpp"
 
@@ -227,6 +230,29 @@ TEST(Runtime, RejectsForeignBuffersAndBadDispatches) {
   EXPECT_THROW(a.context().dispatch({"linalg/gemm_pack"}, bindings, big, sizeof big, 1), Error);
   a.finish();
   b.finish();
+}
+
+}  // namespace
+}  // namespace trafficloc::vk
+
+namespace trafficloc::vk {
+namespace {
+
+TEST(ShaderRegistry, EmbedsEveryKernelAsSpirv) {
+  const auto shaders = all_shaders();
+  ASSERT_GE(shaders.size(), 3u);
+  std::set<std::string_view> names;
+  for (const auto& s : shaders) {
+    EXPECT_TRUE(names.insert(s.name).second) << "duplicate kernel name " << s.name;
+    ASSERT_GE(s.size_bytes, 20u) << s.name;
+    EXPECT_EQ(s.size_bytes % 4, 0u) << s.name;
+    uint32_t magic;
+    std::memcpy(&magic, s.code, 4);
+    EXPECT_EQ(magic, 0x07230203u) << s.name << " is not SPIR-V";
+  }
+  EXPECT_NE(find_shader("linalg/gemm_texel"), nullptr);
+  EXPECT_NE(find_shader("linalg/gemm_storage"), nullptr);
+  EXPECT_EQ(find_shader("linalg/no_such_kernel"), nullptr);
 }
 
 }  // namespace
