@@ -129,6 +129,7 @@ struct Timing {
 };
 
 Timing time_workload(Backend& be, const Workload& w, int runs, vk::Context* ctx) {
+  Arena arena(be);  // from the second run on, intermediates reuse the first run's memory
   auto step = w.prepare(be);
   be.finish();
   double t0 = 0;

@@ -2,6 +2,7 @@
 trafficloc_add_module(tensor
   SOURCES
     tensor.cpp
+    arena.cpp
     autograd.cpp
     kernels.cpp
     shape_ops.cpp

@@ -6,6 +6,7 @@
 
 #include "kernels.hpp"
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/tensor/arena.hpp"
 #include "trafficloc/tensor/autograd.hpp"
 
 namespace trafficloc::tensor {
@@ -49,7 +50,7 @@ Tensor Tensor::empty(Backend& backend, Shape shape, DType dtype) {
   t.shape_ = std::move(shape);
   t.dtype_ = dtype;
   // At least one element so that every tensor has a buffer to bind.
-  t.buffer_ = backend.allocate(std::max<std::size_t>(t.bytes(), 16));
+  t.buffer_ = Arena::allocate(backend, std::max<std::size_t>(t.bytes(), 16));
   return t;
 }
 

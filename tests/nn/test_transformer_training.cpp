@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <cmath>
+#include <memory>
 #include <random>
 
 #include "trafficloc/cpu/cpu_backend.hpp"
@@ -23,7 +24,9 @@ constexpr int kSteps = 200;
 
 // Toy task: token i must become context token (i mod Lc) of its own sample; only
 // cross-attention can fetch it.
-std::vector<float> train(Backend& be) {
+std::vector<float> train(Backend& be, bool use_arena) {
+  std::unique_ptr<Arena> arena;
+  if (use_arena) arena = std::make_unique<Arena>(be);  // intermediates reuse step 1's memory
   std::mt19937 rng(2024);
   std::uniform_real_distribution<float> u(-1.f, 1.f);
   std::vector<float> xv(B * L * C), cv(B * Lc * C);
@@ -58,14 +61,17 @@ std::vector<float> train(Backend& be) {
     backward({{out, Tensor::from_host(be, {B, L, C}, std::span<const float>(g.data(), g.size()))}});
     adam.step();
   }
+  if (arena) {
+    EXPECT_GT(arena->reuses(), arena->allocations() / 2);
+  }
   return losses;
 }
 
 TEST(TransformerTraining, LossFallsTenfoldAndBackendsAgree) {
   cpu::CpuBackend cpu_be;
-  const std::vector<float> cpu_loss = train(cpu_be);
+  const std::vector<float> cpu_loss = train(cpu_be, false);
   vk::VulkanBackend vk_be;
-  const std::vector<float> vk_loss = train(vk_be);
+  const std::vector<float> vk_loss = train(vk_be, true);
   ASSERT_EQ(cpu_loss.size(), vk_loss.size());
   EXPECT_LT(cpu_loss.back(), cpu_loss.front() / 10) << "cpu: " << cpu_loss.front() << " -> " << cpu_loss.back();
   EXPECT_LT(vk_loss.back(), vk_loss.front() / 10) << "vulkan: " << vk_loss.front() << " -> " << vk_loss.back();

@@ -34,6 +34,24 @@ TEST(Tensor, UploadDownloadAndViews) {
   EXPECT_DOUBLE_EQ(d.to_host_f64()[7], 7.0);
 }
 
+TEST(Tensor, ArenaReusesFreedBuffersOfTheSameSizeClass) {
+  cpu::CpuBackend be(1);
+  Arena arena(be);
+  const Buffer* first = nullptr;
+  {
+    Tensor a = Tensor::zeros(be, {100, 7});
+    first = a.buffer().get();
+  }
+  EXPECT_GT(arena.cached_bytes(), 0u);
+  Tensor b = Tensor::zeros(be, {99, 7});  // same size class
+  EXPECT_EQ(b.buffer().get(), first);
+  Tensor c = Tensor::zeros(be, {100, 7});  // the first is taken: a new one
+  EXPECT_NE(c.buffer().get(), first);
+  EXPECT_EQ(arena.allocations(), 3u);
+  EXPECT_EQ(arena.reuses(), 1u);
+  EXPECT_EQ(b.to_host(), std::vector<float>(99 * 7, 0.f));
+}
+
 TEST(Tensor, BadShapesAreReported) {
   cpu::CpuBackend be(1);
   Tensor a = Tensor::zeros(be, {3, 4}), b = Tensor::zeros(be, {3});

@@ -13,3 +13,4 @@
 #include "trafficloc/tensor/softmax.hpp"
 #include "trafficloc/tensor/tensor.hpp"
 #include "trafficloc/tensor/optim.hpp"
+#include "trafficloc/tensor/arena.hpp"
