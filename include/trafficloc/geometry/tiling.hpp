@@ -34,8 +34,12 @@ struct Tile {
 // by their corner, x fastest, then y, then z.
 std::vector<Tile> make_tiles(const PointCloud& map, const TilingOptions& options = {});
 
+// Points per tile fed to the network (paper: N = 20480).
+inline constexpr std::size_t kTilePoints = 20480;
+
 // Exactly n indices into the map taken from the tile: without replacement when the tile has at
 // least n points, otherwise every point once plus random repeats. Same seed, same result.
+// Typical call: sample_tile_points(tile, kTilePoints, seed).
 std::vector<std::uint32_t> sample_tile_points(const Tile& tile, std::size_t n,
                                               std::uint64_t seed);
 
