@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/pose/refine.hpp"
 
 namespace trafficloc {
 
@@ -41,6 +42,55 @@ MultiTileEstimate estimate_pose_multi_tile(const std::vector<TileMatches>& tiles
   out.overall = estimate_pose(pixels, points, K, po);
   for (auto i : out.overall.inliers) out.overall_inliers.push_back(out.overall_matches[i]);
   out.overall.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+MultiTileEstimate estimate_pose_multi_tile_unknown_focal(const std::vector<TileMatches>& tiles,
+                                                         int width, int height,
+                                                         const FocalSearchOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TL_CHECK(!tiles.empty(), "estimate_pose_multi_tile_unknown_focal: no tiles");
+  std::vector<Eigen::Vector2d> all_pixels;
+  std::vector<Eigen::Vector3d> all_points;
+  for (const auto& t : tiles) {
+    TL_CHECK(t.pixels.size() == t.points.size(),
+             "estimate_pose_multi_tile_unknown_focal: size mismatch in a tile");
+    all_pixels.insert(all_pixels.end(), t.pixels.begin(), t.pixels.end());
+    all_points.insert(all_points.end(), t.points.begin(), t.points.end());
+  }
+  const FocalEstimate focal =
+      estimate_pose_unknown_focal(all_pixels, all_points, width, height, options);
+  if (!focal.pose.ok()) {
+    MultiTileEstimate out;
+    out.overall = focal.pose;
+    return out;
+  }
+  MultiTileEstimate out = estimate_pose_multi_tile(tiles, focal.pose.K, options.pnp);
+  PoseEstimate& overall = out.overall;
+  if (overall.ok() && overall.inliers.size() >= 6) {
+    std::vector<Eigen::Vector2d> pixels;
+    std::vector<Eigen::Vector3d> points;
+    for (const auto& m : out.overall_matches) {
+      pixels.push_back(tiles[m.tile].pixels[m.match]);
+      points.push_back(tiles[m.tile].points[m.match]);
+    }
+    const RefineResult r = refine_pose_lm(pixels, points, overall.inliers, overall.K,
+                                          overall.T_cam_world, {.refine_focal = true});
+    const auto errors = reprojection_errors(pixels, points, r.K, r.T_cam_world);
+    std::vector<std::uint32_t> inliers;
+    for (std::uint32_t i = 0; i < errors.size(); ++i)
+      if (errors[i] < options.pnp.reprojection_threshold) inliers.push_back(i);
+    if (inliers.size() >= overall.inliers.size()) {
+      overall.T_cam_world = r.T_cam_world;
+      overall.K = r.K;
+      overall.inliers = std::move(inliers);
+      overall.reprojection = reprojection_stats(errors, overall.inliers);
+      finalise_pose_fields(overall);
+      out.overall_inliers.clear();
+      for (auto i : overall.inliers) out.overall_inliers.push_back(out.overall_matches[i]);
+    }
+  }
+  overall.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
 

@@ -144,5 +144,45 @@ TEST(Pnp, MultiTileSolvesPerTileThenOnTheUnionOfInliers) {
   EXPECT_GE(true_in, 520);
 }
 
+TEST(Pnp, MultiTileWithUnknownFocal) {
+  SyntheticPnpOptions so{.matches = 800, .outlier_ratio = 0.5};
+  so.K = Intrinsics::from_hfov(1920, 1080, 50 * 3.14159265358979323846 / 180);
+  const auto p = make_synthetic_pnp_problem(so, 31);
+  std::vector<TileMatches> tiles(2);
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    tiles[i % 2].pixels.push_back(p.pixels[i]);
+    tiles[i % 2].points.push_back(p.points[i]);
+  }
+  const auto r = estimate_pose_multi_tile_unknown_focal(tiles, 1920, 1080);
+  ASSERT_TRUE(r.overall.ok()) << r.overall.reason;
+  EXPECT_NEAR(r.overall.focal / p.K.fx, 1.0, 0.01);
+  EXPECT_LT(pose_errors(p.T_cam_world, r.overall.T_cam_world).rre_euler_deg, 0.5);
+  EXPECT_EQ(r.per_tile.size(), 2u);
+  EXPECT_EQ(r.overall_inliers.size(), r.overall.inliers.size());
+}
+
+TEST(Pnp, JointFocalRefinementConvergesFromAWrongFocal) {
+  // Noise-free matches: LM with the focal free must return the true focal and pose exactly.
+  SyntheticPnpOptions so{.matches = 200, .outlier_ratio = 0.0, .pixel_noise = 0.0};
+  const auto p = make_synthetic_pnp_problem(so, 8);
+  std::vector<std::uint32_t> all(p.points.size());
+  for (std::uint32_t i = 0; i < all.size(); ++i) all[i] = i;
+  Intrinsics K = p.K;
+  K.fx *= 1.06;
+  K.fy *= 1.06;
+  Pose start = p.T_cam_world;
+  start.t += Eigen::Vector3d(0.2, -0.1, 0.4);
+  const RefineResult r =
+      refine_pose_lm(p.pixels, p.points, all, K, start, {.max_iterations = 100, .refine_focal = true});
+  EXPECT_NEAR(r.K.fx / p.K.fx, 1.0, 1e-7);
+  EXPECT_NEAR(r.K.fy / p.K.fy, 1.0, 1e-7);
+  EXPECT_LT(r.final_rms, 1e-5);
+  EXPECT_LT(pose_errors(p.T_cam_world, r.T_cam_world).rte_m, 1e-5);
+  // With the focal held fixed at the wrong value the residual cannot vanish.
+  const RefineResult fixed = refine_pose_lm(p.pixels, p.points, all, K, start);
+  EXPECT_GT(fixed.final_rms, 1.0);
+  EXPECT_DOUBLE_EQ(fixed.K.fx, K.fx);
+}
+
 }  // namespace
 }  // namespace trafficloc

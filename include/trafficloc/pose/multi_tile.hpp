@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "trafficloc/pose/focal_search.hpp"
 #include "trafficloc/pose/pnp_ransac.hpp"
 
 namespace trafficloc {
@@ -30,5 +31,12 @@ struct MultiTileEstimate {
 // When no tile yields a pose, the final solve runs on every match of every tile.
 MultiTileEstimate estimate_pose_multi_tile(const std::vector<TileMatches>& tiles,
                                            const Intrinsics& K, const PnpOptions& options = {});
+
+// Unknown focal: the focal is searched on the matches of all tiles together (focal_search.hpp),
+// the per-tile and final solves above run with it, and the final pose and focal are refined
+// jointly on the union of inliers. width x height: the image the pixels belong to.
+MultiTileEstimate estimate_pose_multi_tile_unknown_focal(const std::vector<TileMatches>& tiles,
+                                                         int width, int height,
+                                                         const FocalSearchOptions& options = {});
 
 }  // namespace trafficloc
