@@ -3,8 +3,6 @@
 #include "trafficloc/geometry/point_cloud_io.hpp"
 
 #include <pcl/PCLPointCloud2.h>
-#include <pcl/common/io.h>
-#include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/io/ply_io.h>
 #include <pcl/point_cloud.h>
@@ -13,6 +11,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 
 #include "trafficloc/core/error.hpp"
@@ -32,34 +32,34 @@ CloudFormat format_of(const std::string& path) {
               "' (expected .pcd or .ply)");
 }
 
-bool has_field(const pcl::PCLPointCloud2& blob, const std::string& name) {
-  return pcl::getFieldIndex(blob, name) >= 0;
+// Reads field `f` of point `i` as a float whatever its stored type (maps are often written
+// with double coordinates or 8-bit intensities; pcl::fromPCLPointCloud2 only copies fields of
+// the exact type and would leave such fields zero).
+float field_value(const pcl::PCLPointCloud2& blob, const pcl::PCLPointField& f, std::size_t i) {
+  const std::size_t row = i / blob.width, col = i % blob.width;
+  const std::uint8_t* p = blob.data.data() + row * blob.row_step + col * blob.point_step + f.offset;
+  auto load = [p](auto tag) {
+    decltype(tag) v;
+    std::memcpy(&v, p, sizeof v);
+    return static_cast<float>(v);
+  };
+  switch (f.datatype) {
+    case pcl::PCLPointField::INT8: return load(std::int8_t{});
+    case pcl::PCLPointField::UINT8: return load(std::uint8_t{});
+    case pcl::PCLPointField::INT16: return load(std::int16_t{});
+    case pcl::PCLPointField::UINT16: return load(std::uint16_t{});
+    case pcl::PCLPointField::INT32: return load(std::int32_t{});
+    case pcl::PCLPointField::UINT32: return load(std::uint32_t{});
+    case pcl::PCLPointField::FLOAT32: return load(float{});
+    case pcl::PCLPointField::FLOAT64: return load(double{});
+    default: throw Error("point cloud: field '" + f.name + "' has an unsupported type");
+  }
 }
 
-template <typename PointT>
-void append_points(const pcl::PCLPointCloud2& blob, bool with_intensity,
-                   const PointCloudReadOptions& options, const std::string& path,
-                   PointCloud& out, PointCloudReadReport& report) {
-  pcl::PointCloud<PointT> cloud;
-  pcl::fromPCLPointCloud2(blob, cloud);
-  report.points_in_file = cloud.size();
-  out.xyz.reserve(cloud.size());
-  if (with_intensity) out.intensity.reserve(cloud.size());
-  for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const auto& p = cloud[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-      TL_CHECK(options.drop_non_finite, "point cloud '" << path << "': point " << i
-                                                        << " has a non-finite coordinate ("
-                                                        << p.x << ", " << p.y << ", " << p.z
-                                                        << ")");
-      ++report.dropped_non_finite;
-      continue;
-    }
-    out.xyz.emplace_back(p.x, p.y, p.z);
-    if constexpr (std::is_same_v<PointT, pcl::PointXYZI>) {
-      if (with_intensity) out.intensity.push_back(p.intensity);
-    }
-  }
+const pcl::PCLPointField* find_field(const pcl::PCLPointCloud2& blob, const std::string& name) {
+  for (const auto& f : blob.fields)
+    if (f.name == name) return &f;
+  return nullptr;
 }
 
 }  // namespace
@@ -85,18 +85,36 @@ PointCloud read_point_cloud(const std::string& path, const PointCloudReadOptions
     rc = reader.read(path, blob);
   }
   TL_CHECK(rc >= 0, "point cloud '" << path << "': cannot parse the file");
-  TL_CHECK(has_field(blob, "x") && has_field(blob, "y") && has_field(blob, "z"),
-           "point cloud '" << path << "': the file has no x, y, z fields");
-  TL_CHECK(std::size_t(blob.width) * blob.height > 0,
-           "point cloud '" << path << "': the file has no points");
+  const pcl::PCLPointField* fx = find_field(blob, "x");
+  const pcl::PCLPointField* fy = find_field(blob, "y");
+  const pcl::PCLPointField* fz = find_field(blob, "z");
+  const pcl::PCLPointField* fi = find_field(blob, "intensity");
+  TL_CHECK(fx && fy && fz, "point cloud '" << path << "': the file has no x, y, z fields");
+  const std::size_t n = std::size_t(blob.width) * blob.height;
+  TL_CHECK(n > 0, "point cloud '" << path << "': the file has no points");
+  TL_CHECK(blob.data.size() >= (blob.height - 1) * std::size_t(blob.row_step) +
+                                   std::size_t(blob.width) * blob.point_step,
+           "point cloud '" << path << "': the file is truncated");
 
   PointCloudReadReport local_report;
+  local_report.points_in_file = n;
   PointCloud out;
-  const bool with_intensity = has_field(blob, "intensity");
-  if (with_intensity)
-    append_points<pcl::PointXYZI>(blob, true, options, path, out, local_report);
-  else
-    append_points<pcl::PointXYZ>(blob, false, options, path, out, local_report);
+  out.xyz.reserve(n);
+  if (fi) out.intensity.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f p(field_value(blob, *fx, i), field_value(blob, *fy, i),
+                            field_value(blob, *fz, i));
+    if (!p.allFinite()) {
+      TL_CHECK(options.drop_non_finite, "point cloud '" << path << "': point " << i
+                                                        << " has a non-finite coordinate ("
+                                                        << p.x() << ", " << p.y() << ", "
+                                                        << p.z() << ")");
+      ++local_report.dropped_non_finite;
+      continue;
+    }
+    out.xyz.push_back(p);
+    if (fi) out.intensity.push_back(field_value(blob, *fi, i));
+  }
   TL_CHECK(!out.empty(), "point cloud '" << path << "': no finite points ("
                                          << local_report.dropped_non_finite << " dropped)");
   if (report) *report = local_report;

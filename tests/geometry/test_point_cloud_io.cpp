@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <unistd.h>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/geometry/point_cloud_io.hpp"
@@ -10,11 +11,20 @@
 namespace trafficloc {
 namespace {
 
+// A per-process scratch folder, removed when the test program exits.
+struct ScratchDir {
+  std::filesystem::path path = std::filesystem::temp_directory_path() /
+                               ("trafficloc_test_io_" + std::to_string(::getpid()));
+  ScratchDir() { std::filesystem::create_directories(path); }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+};
+
 std::filesystem::path temp_dir() {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("trafficloc_test_io_" + std::to_string(::getpid()));
-  std::filesystem::create_directories(dir);
-  return dir;
+  static ScratchDir dir;
+  return dir.path;
 }
 
 PointCloud random_cloud(std::size_t n, bool with_intensity, unsigned seed) {
@@ -80,6 +90,32 @@ TEST(PointCloudIo, NonFiniteIsAnErrorOrDropped) {
   EXPECT_EQ(report.points_in_file, 3u);
   EXPECT_EQ(report.dropped_non_finite, 1u);
   EXPECT_EQ(c.xyz[1], Eigen::Vector3f(4, 5, 6));
+}
+
+TEST(PointCloudIo, ReadsOtherFieldTypes) {
+  // Double coordinates (large maps) and 8-bit intensities are converted, not left at zero.
+  const auto ply = temp_dir() / "double.ply";
+  write_text(ply,
+             "ply\nformat ascii 1.0\nelement vertex 2\nproperty double x\nproperty double y\n"
+             "property double z\nproperty uchar intensity\nend_header\n"
+             "100000.25 -2.5 3 200\n1 2 3 7\n");
+  const PointCloud a = read_point_cloud(ply.string());
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_TRUE(a.has_intensity());
+  EXPECT_FLOAT_EQ(a.xyz[0].x(), 100000.25f);
+  EXPECT_FLOAT_EQ(a.xyz[0].y(), -2.5f);
+  EXPECT_FLOAT_EQ(a.intensity[0], 200.f);
+  EXPECT_FLOAT_EQ(a.intensity[1], 7.f);
+
+  const auto pcd = temp_dir() / "u8.pcd";
+  write_text(pcd,
+             "VERSION 0.7\nFIELDS x y z intensity\nSIZE 8 8 8 1\nTYPE F F F U\nCOUNT 1 1 1 1\n"
+             "WIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n"
+             "1.5 2.5 3.5 9\n-1 -2 -3 255\n");
+  const PointCloud b = read_point_cloud(pcd.string());
+  ASSERT_EQ(b.size(), 2u);
+  EXPECT_EQ(b.xyz[1], Eigen::Vector3f(-1, -2, -3));
+  EXPECT_FLOAT_EQ(b.intensity[1], 255.f);
 }
 
 TEST(PointCloudIo, RejectsBadFiles) {
