@@ -4,6 +4,7 @@
 // contiguous; shapes are given as the flattened extents each kernel needs. GEMMs do not go
 // through this interface: see gemm() below.
 #include <cstdint>
+#include <vector>
 
 #include "trafficloc/core/gemm.hpp"
 #include "trafficloc/tensor/tensor.hpp"
@@ -66,6 +67,17 @@ class Kernels {
   virtual void attention_dscores(const Tensor& p, const Tensor& dp, const Tensor& o,
                                  const Tensor& go, int64_t H, int64_t Lq, int64_t Lk, int64_t D,
                                  float scale) = 0;
+  // Whole attention backward where a backend has a fused version (CPU: per head, heads in
+  // parallel). head_to_logit[h] = position of head h in glogits (B, nl, Lq, Lk) or -1.
+  // Returns false when the backend has none (the op then runs the GEMM formulation).
+  virtual bool attention_backward(const Tensor& /*q*/, const Tensor& /*k*/, const Tensor& /*v*/,
+                                  const Tensor& /*o*/, const Tensor& /*lse*/, const Tensor& /*go*/,
+                                  const Tensor& /*glogits*/, const std::vector<int>& /*head_to_logit*/,
+                                  const Tensor& /*gq*/, const Tensor& /*gk*/, const Tensor& /*gv*/,
+                                  int64_t /*B*/, int64_t /*Lq*/, int64_t /*Lk*/, int64_t /*H*/,
+                                  int64_t /*D*/, float /*scale*/) {
+    return false;
+  }
   struct ConvGeom {
     int64_t N, C, H, W, kh, kw, stride, pad, Ho, Wo;
   };

@@ -42,6 +42,11 @@ std::vector<Tensor> attention_backward(const Tensor& q, const Tensor& k, const T
   Kernels& kn = kernels_for(q);
   const float scale = 1.f / std::sqrt(float(d.D));
   Tensor gq = empty_like(q), gk = empty_like(k), gv = empty_like(v);
+  std::vector<int> head_to_logit(static_cast<std::size_t>(d.H), -1);
+  for (std::size_t p = 0; p < logit_heads.size(); ++p) head_to_logit[logit_heads[p]] = static_cast<int>(p);
+  if (kn.attention_backward(q, k, v, o, lse, go, glogits.defined() ? glogits : go, head_to_logit, gq, gk, gv,
+                            d.B, d.Lq, d.Lk, d.H, d.D, scale))
+    return {gq, gk, gv};
   const int64_t LL = d.Lq * d.Lk;
   Tensor s = empty_like(q, {d.H, d.Lq, d.Lk}, q.dtype());
   Tensor dp = empty_like(q, {d.H, d.Lq, d.Lk}, q.dtype());
@@ -98,7 +103,11 @@ AttentionResult attention(const Tensor& q, const Tensor& k, const Tensor& v, int
            "attention: k " << to_string(k.shape()) << " and v " << to_string(v.shape())
                            << " do not fit q " << to_string(q.shape()));
   TL_CHECK(k.dim(1) >= 1, "attention: needs at least one key");
-  for (int h : logit_heads) TL_CHECK(0 <= h && h < heads, "attention: logit head " << h << " out of range");
+  for (std::size_t i = 0; i < logit_heads.size(); ++i) {
+    TL_CHECK(0 <= logit_heads[i] && logit_heads[i] < heads, "attention: logit head " << logit_heads[i] << " out of range");
+    for (std::size_t j = 0; j < i; ++j)
+      TL_CHECK(logit_heads[i] != logit_heads[j], "attention: logit head " << logit_heads[i] << " asked for twice");
+  }
   const Dims d{q.dim(0), q.dim(1), k.dim(1), heads, q.dim(2) / heads, q.dim(2)};
   const float scale = 1.f / std::sqrt(float(d.D));
   Tensor o = empty_like(q);

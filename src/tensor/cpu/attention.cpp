@@ -48,6 +48,58 @@ void CpuKernels::attention_forward(const Tensor& q, const Tensor& k, const Tenso
   });
 }
 
+bool CpuKernels::attention_backward(const Tensor& q, const Tensor& k, const Tensor& v,
+                                    const Tensor& o, const Tensor& lse, const Tensor& go,
+                                    const Tensor& glogits, const std::vector<int>& head_to_logit,
+                                    const Tensor& gq, const Tensor& gk, const Tensor& gv,
+                                    int64_t B, int64_t Lq, int64_t Lk, int64_t H, int64_t D,
+                                    float scale) {
+  int64_t nl = 0;
+  for (int p : head_to_logit) nl += p >= 0;
+  real_dispatch(q, [&](auto tag_) {
+    using T = decltype(tag_);
+    const int64_t C = H * D;
+    const T* pq = ptr<T>(q);
+    const T* pk = ptr<T>(k);
+    const T* pv = ptr<T>(v);
+    const T* po = ptr<T>(o);
+    const T* pgo = ptr<T>(go);
+    const T* pl = ptr<T>(lse);
+    const T* pgl = ptr<T>(glogits);
+    T* pgq = ptr<T>(gq);
+    T* pgk = ptr<T>(gk);
+    T* pgv = ptr<T>(gv);
+#pragma omp parallel for schedule(dynamic)
+    for (int64_t bh = 0; bh < B * H; ++bh) {
+      const int64_t b = bh / H, h = bh % H;
+      CStrided<T> Q(pq + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
+      CStrided<T> K(pk + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
+      CStrided<T> V(pv + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
+      CStrided<T> O(po + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
+      CStrided<T> dO(pgo + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
+      Strided<T> dQ(pgq + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
+      Strided<T> dK(pgk + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
+      Strided<T> dV(pgv + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
+      const T* l = pl + (b * H + h) * Lq;
+      // P = exp(scale q k^T - lse), recomputed
+      RowMat<T> P = Q * K.transpose();
+      for (int64_t i = 0; i < Lq; ++i) P.row(i) = ((P.row(i).array() * T(scale)) - l[i]).exp().matrix();
+      dV.noalias() = P.transpose() * dO;
+      RowMat<T> dS = dO * V.transpose();
+      const Eigen::Matrix<T, Eigen::Dynamic, 1> rowdot = (dO.array() * O.array()).rowwise().sum();
+      for (int64_t i = 0; i < Lq; ++i)
+        dS.row(i) = (T(scale) * P.row(i).array() * (dS.row(i).array() - rowdot[i])).matrix();
+      if (head_to_logit[h] >= 0) {
+        Eigen::Map<const RowMat<T>> G(pgl + (b * nl + head_to_logit[h]) * Lq * Lk, Lq, Lk);
+        dS += G;
+      }
+      dQ.noalias() = dS * K;
+      dK.noalias() = dS.transpose() * Q;
+    }
+  });
+  return true;
+}
+
 void CpuKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t H, int64_t Lq,
                                  int64_t Lk, float scale) {
   real_dispatch(s, [&](auto tag_) {
