@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/pose/metrics.hpp"
@@ -142,6 +143,52 @@ TEST(Pnp, MultiTileSolvesPerTileThenOnTheUnionOfInliers) {
     true_in += p.is_inlier[m.match * 2 + m.tile];
   }
   EXPECT_GE(true_in, 520);
+}
+
+TEST(Pnp, PlanarGroundSeenByATrafficCamera) {
+  // Every 3D point on the road plane z = 0, camera 7 m up pitched down 20 deg: the common case
+  // at intersections, and a degenerate one for some PnP solvers.
+  const Intrinsics K = Intrinsics::from_hfov(1920, 1080, 90 * 3.14159265358979323846 / 180);
+  const double pitch = 20 * 3.14159265358979323846 / 180;
+  // Camera axes in the world: x right = world x, z forward = (0, cos, -sin), y down = z cross x.
+  Eigen::Matrix3d R_world_cam;
+  R_world_cam.col(0) = Eigen::Vector3d(1, 0, 0);
+  R_world_cam.col(2) = Eigen::Vector3d(0, std::cos(pitch), -std::sin(pitch));
+  R_world_cam.col(1) = R_world_cam.col(2).cross(R_world_cam.col(0));
+  Pose T_world_cam{R_world_cam, Eigen::Vector3d(3, -4, 7)};
+  const Pose T = T_world_cam.inverse();
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<Eigen::Vector2d> pixels;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<int> truth;
+  while (points.size() < 600) {
+    const Eigen::Vector3d X(3 + 80 * (u(rng) - 0.5), -4 + 80 * u(rng), 0.0);
+    const Eigen::Vector3d x = T * X;
+    if (x.z() < 1) continue;
+    const Eigen::Vector2d px(K.fx * x.x() / x.z() + K.cx, K.fy * x.y() / x.z() + K.cy);
+    if (px.x() < 0 || px.x() > 1919 || px.y() < 0 || px.y() > 1079) continue;
+    const bool outlier = points.size() % 2 == 0;
+    pixels.push_back(outlier ? Eigen::Vector2d(1919 * u(rng), 1079 * u(rng))
+                             : Eigen::Vector2d(px + Eigen::Vector2d(g(rng), g(rng))));
+    points.push_back(X);
+    truth.push_back(!outlier);
+  }
+  for (PnpEstimator est : {PnpEstimator::lo_ransac, PnpEstimator::opencv_epnp}) {
+    const PoseEstimate e = estimate_pose(pixels, points, K, {.estimator = est, .seed = 3});
+    ASSERT_TRUE(e.ok()) << e.reason;
+    const PoseErrors err = pose_errors(T, e.T_cam_world);
+    EXPECT_LT(err.rre_euler_deg, 0.5);
+    EXPECT_LT(err.centre_error_m, 0.1);
+  }
+  // The focal is observable from a tilted plane too.
+  FocalSearchOptions fo;
+  fo.pnp.seed = 4;
+  const FocalEstimate f = estimate_pose_unknown_focal(pixels, points, 1920, 1080, fo);
+  ASSERT_TRUE(f.pose.ok()) << f.pose.reason;
+  EXPECT_NEAR(f.pose.focal / K.fx, 1.0, 0.02);
+  EXPECT_LT(pose_errors(T, f.pose.T_cam_world).centre_error_m, 0.3);
 }
 
 TEST(Pnp, MultiTileWithUnknownFocal) {
