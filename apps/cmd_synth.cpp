@@ -52,8 +52,15 @@ int run_synth(const Args& args) {
   if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
   const std::string out = p.get("out");
   if (out.empty()) throw UsageError("--out DIR is required");
-  const long long seed = std::stoll(p.get("seed"));
-  if (seed < 0) throw UsageError("--seed must be non-negative");
+  long long seed = -1;
+  try {
+    std::size_t used = 0;
+    seed = std::stoll(p.get("seed"), &used);
+    if (used != p.get("seed").size()) seed = -1;
+  } catch (const std::exception&) {
+    seed = -1;
+  }
+  if (seed < 0) throw UsageError("--seed expects a non-negative integer, got '" + p.get("seed") + "'");
   sim::GeneratorSettings settings = sim::preset_settings(p.get("preset"), static_cast<std::uint64_t>(seed));
   parse_resolution(p.get("resolution"), settings.width, settings.height);
   settings.threads = p.get_int("threads");
@@ -97,6 +104,8 @@ int run_synth_preview(const Args& args) {
               "and a top view of the map with the camera positions.",
               {{"out", "folder for the pictures (default: DATASET/preview)", true, ""},
                {"images", "camera images per picture", true, "4"},
+               {"panel-width", "width of each camera image in the picture (pixels)", true, "512"},
+               {"top-size", "size of the top view (pixels)", true, "576"},
                {"only", "only this intersection", true, ""}});
   if (!p.parse(args)) return 0;
   if (p.positional().size() != 1) throw UsageError("expected one DATASET folder");
@@ -107,11 +116,15 @@ int run_synth_preview(const Args& args) {
   const int n = p.get_int("images");
   if (n < 1 || n > 16) throw UsageError("--images must be in 1..16");
   options.images = std::size_t(n);
-  int written = 0;
+  options.panel_width = p.get_int("panel-width");
+  options.top_view_size = p.get_int("top-size");
+  if (options.panel_width < 64 || options.panel_width > 4096 || options.top_view_size < 64 || options.top_view_size > 4096)
+    throw UsageError("--panel-width and --top-size must be in 64..4096");
+  int written = 0, pending = 0;
   for (const auto& e : dataset.index().intersections) {
     if (p.has("only") && e.name != p.get("only")) continue;
     if (!fs::exists(fs::path(dataset.folder(e.name)) / "intersection.json")) {
-      std::cerr << "preview: " << e.name << " is not generated yet, skipped\n";
+      ++pending;
       continue;
     }
     const auto rec = dataset.intersection(e.name);
@@ -120,6 +133,7 @@ int run_synth_preview(const Args& args) {
     std::cout << path << "\n";
     ++written;
   }
+  if (pending > 0) std::cerr << "preview: " << pending << " intersections not generated yet, skipped\n";
   TL_CHECK(written > 0, "no intersection to preview" << (p.has("only") ? " named " + p.get("only") : std::string()));
   return 0;
 }

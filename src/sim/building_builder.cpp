@@ -98,7 +98,11 @@ void add_windows(BuildContext& ctx, const Footprint& f, float base, float height
         const float w = 0.5f * look.window_width;
         const float wz0 = z0 + 0.9f, wz1 = std::min(z0 + 0.9f + look.window_height, z0 + look.floor_height - 0.3f);
         facade_quad(ctx.mesh, face, s - w - 0.08f, s + w + 0.08f, wz0 - 0.08f, wz1 + 0.08f, 0.03f, frame);
-        facade_quad(ctx.mesh, face, s - w, s + w, wz0, wz1, 0.05f, glass);
+        // Panes differ a little (curtains, blinds, reflections of the room).
+        Surface pane = glass;
+        pane.tint = glass.tint * float(ctx.rng.uniform(0.6, 1.8));
+        if (ctx.rng.chance(0.15)) pane.tint = Vector3f(0.35f, 0.32f, 0.26f);  // drawn curtain
+        facade_quad(ctx.mesh, face, s - w, s + w, wz0, wz1, 0.05f, pane);
       }
     }
   }
@@ -266,7 +270,7 @@ void build_buildings(BuildContext& ctx, const IntersectionScene& scene, const st
       for (int li = 0; li < 2; ++li) {
         if (!active[li]) continue;
         Line& L = lines[li];
-        const float width = float(ctx.rng.uniform(st.frontage_min, st.frontage_max));
+        float width = float(ctx.rng.uniform(st.frontage_min, st.frontage_max));
         const float gap = float(ctx.rng.uniform(0, st.building_gap_max));
         const float depth = float(ctx.rng.uniform(st.depth_min, st.depth_max));
         const float setback = float(ctx.rng.uniform(st.setback_min, st.setback_max));
@@ -282,10 +286,20 @@ void build_buildings(BuildContext& ctx, const IntersectionScene& scene, const st
         f.hx = 0.5f * width, f.hy = 0.5f * depth;
         f.centre = base + (s0 + f.hx) * L.u + (front + f.hy) * L.n;
         ObjectBox box{f.centre, {width, depth, 10.f}, yaw_of(L.u), 0, 0};
-        bool inside = true;
-        for (float sx : {-1.f, 1.f})
-          for (float sy : {-1.f, 1.f}) inside = inside && sec.in_lot(f.corner(sx, sy), 0.2f);
-        if (!inside || !ctx.footprints.free(box, parcels ? 1.5f : 0.2f)) continue;
+        auto fits = [&] {
+          for (float sx : {-1.f, 1.f})
+            for (float sy : {-1.f, 1.f})
+              if (!sec.in_lot(f.corner(sx, sy), 0.2f)) return false;
+          return ctx.footprints.free(box, parcels ? 1.5f : 0.2f);
+        };
+        if (!fits()) {
+          // Near the block corner a narrower, shallower building often still fits.
+          width *= 0.6f;
+          f.hx *= 0.6f, f.hy *= 0.75f;
+          f.centre = base + (s0 + f.hx) * L.u + (front + f.hy) * L.n;
+          box = ObjectBox{f.centre, {2 * f.hx, 2 * f.hy, 10.f}, yaw_of(L.u), 0, 0};
+          if (width < st.frontage_min * 0.5f || !fits()) continue;
+        }
         const std::uint32_t id = ctx.new_object();
         box.object = id;
         float h = float(ctx.rng.uniform(st.building_height_min, st.building_height_max));

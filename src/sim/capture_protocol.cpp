@@ -43,7 +43,7 @@ namespace {
 bool blocked(const IntersectionScene& scene, const Eigen::Vector2d& xy, double height) {
   for (const auto& b : scene.static_boxes) {
     if (b.base_z + b.size.z() < height - 1.0f) continue;  // low objects are fine below the camera
-    if (b.contains(Eigen::Vector3f(float(xy.x()), float(xy.y()), float(height)), 1.5f)) return true;
+    if (b.contains(Eigen::Vector3f(float(xy.x()), float(xy.y()), float(height)), 2.5f)) return true;
   }
   return false;
 }
@@ -64,7 +64,7 @@ std::vector<CameraView> capture_views(const SplitProtocol& p, Split split, const
         if (scene && blocked(*scene, xy, h)) {
           // The nearest free spot on rings of growing radius around the grid point.
           bool found = false;
-          for (int ring = 1; ring <= 16 && !found; ++ring)
+          for (int ring = 1; ring <= 24 && !found; ++ring)
             for (int k = 0; k < 16 && !found; ++k) {
               const double a = 2 * M_PI * k / 16;
               const Eigen::Vector2d c = nominal + 0.5 * ring * Eigen::Vector2d(std::cos(a), std::sin(a));

@@ -35,8 +35,9 @@ RgbImage preview_intersection(const io::Dataset& dataset, const io::Intersection
   const std::size_t n = std::min(options.images, rec.images.size());
   std::vector<cv::Mat> panels;
   for (std::size_t k = 0; k < n; ++k) {
-    // Spread the picks over the images; odd picks take the steeper pitch of the same spot.
-    const std::size_t i = (k * rec.images.size()) / n + (k % 2);
+    // Spread the picks over the positions, and vary yaw and pitch between picks (the protocol
+    // stores the 16 yaw x pitch images of a spot consecutively).
+    const std::size_t i = (k * rec.images.size()) / n + (5 * k) % 16;
     const std::size_t idx = std::min(i, rec.images.size() - 1);
     const auto& im = rec.images[idx];
     cv::Mat panel = as_mat(dataset.image(rec, idx));

@@ -16,7 +16,7 @@ Split split_from_name(const std::string& name);  // throws trafficloc::Error if 
 
 struct SplitProtocol {
   int grid = 4;                 // grid x grid positions
-  double spacing = 8.0;         // m between neighbouring positions, centred on the junction
+  double spacing = 6.0;         // m between neighbouring positions, centred on the junction
   std::vector<double> heights;  // m above the road
   int yaws = 8;                 // equally spaced, starting at yaw_offset_deg
   double yaw_offset_deg = 0.0;
@@ -25,9 +25,10 @@ struct SplitProtocol {
 };
 
 struct CaptureProtocol {
-  SplitProtocol train{4, 8.0, {6.0, 7.0, 8.0}, 8, 0.0, {15.0, 30.0}};
-  SplitProtocol test{3, 8.0, {6.5, 7.5}, 8, 0.0, {15.0, 30.0}};
-  SplitProtocol test_hard{3, 8.0, {6.5, 7.5}, 8, 0.0, {20.0, 25.0}};
+  // Train positions at +-3 and +-9 m, test positions at 0 and +-6 m: interleaved, never equal.
+  SplitProtocol train{4, 6.0, {6.0, 7.0, 8.0}, 8, 0.0, {15.0, 30.0}};
+  SplitProtocol test{3, 6.0, {6.5, 7.5}, 8, 0.0, {15.0, 30.0}};
+  SplitProtocol test_hard{3, 6.0, {6.5, 7.5}, 8, 0.0, {20.0, 25.0}};
   const SplitProtocol& of(Split s) const;
 };
 
@@ -45,8 +46,9 @@ struct CameraView {
 // and pitched down by `pitch` (radians), with no roll.
 Pose camera_pose(const Eigen::Vector3d& centre, double yaw, double pitch);
 
-// The views of one split. A grid point that falls inside a building (or another tall object)
-// is moved towards the centre until it is clear, so that no camera looks out of a wall.
+// The views of one split. A grid point that falls inside or within 2.5 m of a building (or
+// another object taller than the camera) moves to the nearest clear spot, so that no camera
+// looks out of a wall.
 std::vector<CameraView> capture_views(const SplitProtocol& protocol, Split split,
                                       const IntersectionScene* scene = nullptr);
 
