@@ -39,17 +39,24 @@ void filter_chunk(const pcl::PointCloud<pcl::PointXYZI>::Ptr& chunk, float leaf,
   out += filtered;
 }
 
-// voxel[i] holds the integer voxel coordinates of chunk point i, computed like PCL does.
-void downsample_recursive(const pcl::PointCloud<pcl::PointXYZI>::Ptr& chunk,
-                          const std::vector<std::array<std::int64_t, 3>>& voxel, float leaf,
-                          pcl::PointCloud<pcl::PointXYZI>& out) {
+// Integer voxel coordinates of a point, computed like PCL does (float inverse leaf, floor).
+std::array<std::int64_t, 3> voxel_of(const pcl::PointXYZI& p, float inverse_leaf) {
+  return {static_cast<std::int64_t>(std::floor(p.x * inverse_leaf)),
+          static_cast<std::int64_t>(std::floor(p.y * inverse_leaf)),
+          static_cast<std::int64_t>(std::floor(p.z * inverse_leaf))};
+}
+
+void downsample_recursive(const pcl::PointCloud<pcl::PointXYZI>::Ptr& chunk, float leaf,
+                          float inverse_leaf, pcl::PointCloud<pcl::PointXYZI>& out) {
   if (chunk->empty()) return;
-  VoxelRange range{voxel[0], voxel[0]};
-  for (const auto& v : voxel)
+  VoxelRange range{voxel_of((*chunk)[0], inverse_leaf), voxel_of((*chunk)[0], inverse_leaf)};
+  for (const auto& p : *chunk) {
+    const auto v = voxel_of(p, inverse_leaf);
     for (int a = 0; a < 3; ++a) {
       range.lo[a] = std::min(range.lo[a], v[a]);
       range.hi[a] = std::max(range.hi[a], v[a]);
     }
+  }
   if (range.count() <= kMaxVoxelsPerChunk) {
     filter_chunk(chunk, leaf, out);
     return;
@@ -61,14 +68,9 @@ void downsample_recursive(const pcl::PointCloud<pcl::PointXYZI>::Ptr& chunk,
   pcl::PointCloud<pcl::PointXYZI>::Ptr halves[2] = {
       pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>(),
       pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>()};
-  std::vector<std::array<std::int64_t, 3>> voxel_halves[2];
-  for (std::size_t i = 0; i < chunk->size(); ++i) {
-    const int side = voxel[i][axis] <= split ? 0 : 1;
-    halves[side]->push_back((*chunk)[i]);
-    voxel_halves[side].push_back(voxel[i]);
-  }
-  for (int side = 0; side < 2; ++side)
-    downsample_recursive(halves[side], voxel_halves[side], leaf, out);
+  for (const auto& p : *chunk) halves[voxel_of(p, inverse_leaf)[axis] <= split ? 0 : 1]->push_back(p);
+  chunk->clear();  // release before recursing: only the halves are needed now
+  for (auto& half : halves) downsample_recursive(half, leaf, inverse_leaf, out);
 }
 
 }  // namespace
@@ -82,32 +84,23 @@ PointCloud voxel_downsample(const PointCloud& cloud, float leaf) {
   PointCloud result;
   if (cloud.empty()) return result;
 
-  // Same arithmetic as PCL: float inverse leaf, floor of the product.
   const float inverse_leaf = 1.0f / leaf;
   auto input = pcl::make_shared<pcl::PointCloud<pcl::PointXYZI>>();
   input->reserve(cloud.size());
-  std::vector<std::array<std::int64_t, 3>> voxel;
-  voxel.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     const Eigen::Vector3f& p = cloud.xyz[i];
     if (!p.allFinite()) continue;  // VoxelGrid drops them as well
-    std::array<std::int64_t, 3> v;
-    for (int a = 0; a < 3; ++a) {
-      const float scaled = std::floor(p[a] * inverse_leaf);
-      TL_CHECK(std::abs(scaled) < 1e9f, "voxel_downsample: coordinate " << p[a]
-                                            << " is too far from the origin for leaf " << leaf);
-      v[a] = static_cast<std::int64_t>(scaled);
-    }
+    TL_CHECK((p.cwiseAbs() * inverse_leaf).maxCoeff() < 1e9f,
+             "voxel_downsample: point " << i << " is too far from the origin for leaf " << leaf);
     pcl::PointXYZI q;
     q.x = p.x();
     q.y = p.y();
     q.z = p.z();
     q.intensity = cloud.has_intensity() ? cloud.intensity[i] : 0.f;
     input->push_back(q);
-    voxel.push_back(v);
   }
   pcl::PointCloud<pcl::PointXYZI> out;
-  downsample_recursive(input, voxel, leaf, out);
+  downsample_recursive(input, leaf, inverse_leaf, out);
 
   result.xyz.reserve(out.size());
   if (cloud.has_intensity()) result.intensity.reserve(out.size());
