@@ -11,6 +11,7 @@ trafficloc_add_module(geometry
     fps.cpp
     pcl_fps.cpp
     grouping.cpp
+    tile_groups.cpp
     augmentation.cpp
     correspondences.cpp
     gal_masks.cpp

@@ -8,6 +8,7 @@
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/geometry/fps.hpp"
 #include "trafficloc/geometry/grouping.hpp"
+#include "trafficloc/geometry/tile_groups.hpp"
 
 namespace trafficloc {
 namespace {
@@ -127,6 +128,20 @@ TEST(Grouping, KnnOfCentresMatchesBruteForce) {
   EXPECT_THROW(knn_of_centres(centres, 201), Error);
   EXPECT_THROW(knn_of_centres(centres, 0), Error);
   EXPECT_THROW(group_by_nearest_centre(centres, {}), Error);
+}
+
+TEST(TileGroups, OneCallMatchesThePieces) {
+  const auto pts = random_points(20480, 8, 1.f);
+  const TileGroups g = make_tile_groups(pts, 512, 16, 77);
+  EXPECT_EQ(g.centre_indices, farthest_point_sampling(pts, 512, 77));
+  ASSERT_EQ(g.centres.size(), 512u);
+  EXPECT_EQ(g.centres[5], pts[g.centre_indices[5]]);
+  EXPECT_EQ(g.groups.group_of_point.size(), pts.size());
+  std::size_t members = 0;
+  for (const auto& m : g.groups.members) members += m.size();
+  EXPECT_EQ(members, pts.size());
+  EXPECT_EQ(g.centre_knn, knn_of_centres(g.centres, 16));
+  EXPECT_THROW(make_tile_groups(pts, 10, 16, 1), Error);  // k > M
 }
 
 }  // namespace
