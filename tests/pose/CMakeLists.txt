@@ -4,5 +4,6 @@ trafficloc_add_test(test_pose
     test_focal.cpp
     test_metrics.cpp
     test_p3p.cpp
+    test_ransac.cpp
   LIBS trafficloc::pose nlohmann_json::nlohmann_json
   LABELS pose)
