@@ -12,7 +12,8 @@ std::vector<GroupCorrespondence> group_correspondences(
   const auto projected = project_points(centres_world, K, T_cam_world, options.projection);
   std::vector<std::uint8_t> visible(projected.size());
   if (depth_map) {
-    visible = visible_in_depth_map(projected, K, *depth_map, options.depth_margin);
+    visible = visible_in_depth_map(projected, K, *depth_map, options.depth_margin,
+                                   options.depth_test);
   } else {
     for (std::size_t i = 0; i < projected.size(); ++i) visible[i] = projected[i].in_frustum;
   }

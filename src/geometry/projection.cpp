@@ -38,7 +38,7 @@ std::vector<ProjectedPoint> project_points(const std::vector<Eigen::Vector3f>& x
 
 std::vector<std::uint8_t> visible_in_depth_map(const std::vector<ProjectedPoint>& projected,
                                                const Intrinsics& K, const DepthMap& depth_map,
-                                               double margin) {
+                                               double margin, DepthTest test) {
   TL_CHECK(depth_map.width == K.width && depth_map.height == K.height &&
                depth_map.depth.size() == std::size_t(depth_map.width) * depth_map.height,
            "visible_in_depth_map: depth map " << depth_map.width << "x" << depth_map.height
@@ -53,7 +53,10 @@ std::vector<std::uint8_t> visible_in_depth_map(const std::vector<ProjectedPoint>
     const int v = std::clamp(static_cast<int>(std::lround(p.pixel.y())), 0, K.height - 1);
     const float surface = depth_map.at(u, v);
     const bool no_surface = !(surface > 0.f) || !std::isfinite(surface);
-    visible[i] = no_surface || p.depth <= double(surface) + margin;
+    if (test == DepthTest::not_occluded)
+      visible[i] = no_surface || p.depth <= double(surface) + margin;
+    else
+      visible[i] = !no_surface && std::abs(p.depth - double(surface)) <= margin;
   }
   return visible;
 }

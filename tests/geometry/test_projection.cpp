@@ -86,6 +86,11 @@ TEST(Projection, DepthMapVisibility) {
   const auto proj = project_points(pts, K, I);
   const auto vis = visible_in_depth_map(proj, K, dm, 3.0);
   EXPECT_EQ(vis, (std::vector<std::uint8_t>{1, 1, 0, 1, 0}));
+  // Two-sided: 1 m in front of the surface is within the margin, the sky pixel is not a surface.
+  EXPECT_EQ(visible_in_depth_map(proj, K, dm, 3.0, DepthTest::on_surface),
+            (std::vector<std::uint8_t>{1, 1, 0, 0, 0}));
+  EXPECT_EQ(visible_in_depth_map(proj, K, dm, 0.5, DepthTest::on_surface),
+            (std::vector<std::uint8_t>{0, 0, 0, 0, 0}));
   EXPECT_THROW(visible_in_depth_map(proj, K, DepthMap{3, 2, std::vector<float>(6, 1.f)}),
                Error);
 }

@@ -16,6 +16,7 @@ struct CorrespondenceOptions {
   int fine_stride = 2;  // the fine feature map is 1/fine_stride of K's image
   ProjectionOptions projection;
   double depth_margin = 3.0;  // m, for the depth-map visibility test
+  DepthTest depth_test = DepthTest::not_occluded;
 };
 
 struct GroupCorrespondence {

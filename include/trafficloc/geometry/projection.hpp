@@ -40,11 +40,20 @@ struct DepthMap {
   float at(int u, int v) const { return depth[static_cast<std::size_t>(v) * width + u]; }
 };
 
-// A point is visible when it is in the frustum and not behind the surface seen at its (nearest)
-// pixel by more than `margin` metres: depth <= depth_map + margin. Pixels with no surface do
-// not occlude. Throws trafficloc::Error when the map's size differs from K's image.
+enum class DepthTest {
+  // Not hidden: depth <= depth_map + margin (the authors' code); pixels with no surface do not
+  // occlude.
+  not_occluded,
+  // On the seen surface: |depth - depth_map| <= margin; also rejects map points in front of the
+  // surface (objects in the map that the image does not show); no surface, not visible.
+  on_surface,
+};
+
+// A point is visible when it is in the frustum and passes the depth test at its nearest pixel.
+// Throws trafficloc::Error when the map's size differs from K's image.
 std::vector<std::uint8_t> visible_in_depth_map(const std::vector<ProjectedPoint>& projected,
                                                const Intrinsics& K, const DepthMap& depth_map,
-                                               double margin = 3.0);
+                                               double margin = 3.0,
+                                               DepthTest test = DepthTest::not_occluded);
 
 }  // namespace trafficloc
