@@ -5,12 +5,12 @@
 // Two robust estimators are available:
 //   - opencv_epnp: OpenCV's solvePnPRansac with the EPnP solver (5-point samples), the
 //     paper's EPnP-RANSAC;
-//   - lo_ransac (default): the project's LO-RANSAC loop (pose/ransac.hpp) with 3-point P3P
-//     samples (Grunert's P3P, pose/p3p.hpp) and a local optimisation (LM on the inliers) whenever a model
-//     with more support is found. Needing 3 instead of 5 inliers per sample makes it usable at 90 % outliers, where
-//     5-point sampling needs ~10^5-10^6 iterations.
-// Both end with solvePnPRefineLM on the inliers, re-selection of the inliers at the threshold,
-// and a second refinement when they changed.
+//   - lo_ransac (default): the project's LO-RANSAC loop (pose/ransac.hpp) with 3-point samples
+//     (Grunert's P3P, pose/p3p.hpp) and a local optimisation (LM on the inliers) whenever a
+//     model with more support is found. Needing 3 instead of 5 inliers per sample keeps it
+//     usable at 90 % outliers, where 5-point sampling needs ~10^5-10^6 iterations.
+// Both end with OpenCV's solvePnPRefineLM on the inliers and re-selection of the inliers at the
+// threshold, repeated while the inlier set changes.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
