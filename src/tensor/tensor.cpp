@@ -42,6 +42,19 @@ void check_shape(const Shape& shape) {
 }
 }  // namespace
 
+// Uploads go to fresh buffers, not the arena: a recycled buffer may still be read by queued
+// work, and writing it from the host would have to wait for that work.
+Tensor Tensor::empty_for_upload(Backend& backend, Shape shape, DType dtype) {
+  check_shape(shape);
+  TL_CHECK(dtype != DType::F64 || backend.kind() == BackendKind::CPU,
+           "tensor: f64 storage exists on the CPU backend only");
+  Tensor t;
+  t.shape_ = std::move(shape);
+  t.dtype_ = dtype;
+  t.buffer_ = backend.allocate(std::max<std::size_t>(t.bytes(), 16));
+  return t;
+}
+
 Tensor Tensor::empty(Backend& backend, Shape shape, DType dtype) {
   check_shape(shape);
   TL_CHECK(dtype != DType::F64 || backend.kind() == BackendKind::CPU,
@@ -65,7 +78,7 @@ Tensor Tensor::full(Backend& backend, Shape shape, double value, DType dtype) {
 }
 
 Tensor Tensor::from_host(Backend& backend, Shape shape, std::span<const float> values) {
-  Tensor t = empty(backend, std::move(shape), DType::F32);
+  Tensor t = empty_for_upload(backend, std::move(shape), DType::F32);
   TL_CHECK(static_cast<int64_t>(values.size()) == t.numel(),
            "tensor: " << values.size() << " values for shape " << to_string(t.shape_));
   if (!values.empty()) backend.upload(t.slice(), values.data(), t.bytes());
@@ -73,7 +86,7 @@ Tensor Tensor::from_host(Backend& backend, Shape shape, std::span<const float> v
 }
 
 Tensor Tensor::from_host(Backend& backend, Shape shape, std::span<const double> values) {
-  Tensor t = empty(backend, std::move(shape), DType::F64);
+  Tensor t = empty_for_upload(backend, std::move(shape), DType::F64);
   TL_CHECK(static_cast<int64_t>(values.size()) == t.numel(),
            "tensor: " << values.size() << " values for shape " << to_string(t.shape_));
   if (!values.empty()) backend.upload(t.slice(), values.data(), t.bytes());
@@ -81,7 +94,7 @@ Tensor Tensor::from_host(Backend& backend, Shape shape, std::span<const double> 
 }
 
 Tensor Tensor::from_host(Backend& backend, Shape shape, std::span<const int32_t> values) {
-  Tensor t = empty(backend, std::move(shape), DType::I32);
+  Tensor t = empty_for_upload(backend, std::move(shape), DType::I32);
   TL_CHECK(static_cast<int64_t>(values.size()) == t.numel(),
            "tensor: " << values.size() << " values for shape " << to_string(t.shape_));
   if (!values.empty()) backend.upload(t.slice(), values.data(), t.bytes());

@@ -2,6 +2,7 @@
 // The table of op cases shared by the finite-difference checks (CPU, fp64) and the
 // Vulkan-vs-CPU checks: each case builds its outputs from its inputs with the public ops.
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -19,5 +20,8 @@ struct OpCase {
 };
 
 std::vector<OpCase> op_cases();
+
+// gtest prints a parameter with this (the name instead of the object's bytes).
+inline void PrintTo(const OpCase& c, std::ostream* os) { *os << c.name; }
 
 }  // namespace trafficloc::tensor::testing

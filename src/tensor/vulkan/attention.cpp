@@ -23,9 +23,10 @@ void VulkanKernels::attention_forward(const Tensor& q, const Tensor& k, const Te
   if (texel) {
     struct { uint32_t Lq, Lk, H, C, q_off, k_off4, v_off4, o_off, l_off; float scale; } p{
         u32(Lq), u32(Lk), u32(H), u32(C), off(q), u32(k.offset() / 4), u32(v.offset() / 4), off(o), off(lse), scale};
+    // 8 invocations x 6 queries each per workgroup (QB in the shader).
     ctx.dispatch(vk::Kernel{"nn/attention_texel", {u32(D)}},
                  {rd(q), vk::texel_in(BufferSlice(k.buffer(), 0)), vk::texel_in(BufferSlice(v.buffer(), 0)), wr(o), wr(lse)},
-                 p, gx, u32(H), u32(B));
+                 p, u32((Lq + 47) / 48), u32(H), u32(B));
     return;
   }
   struct { uint32_t Lq, Lk, H, C, q_off, k_off, v_off, o_off, l_off; float scale; } p{
