@@ -1,5 +1,6 @@
 #include "trafficloc/core/gemm.hpp"
 
+#include "trafficloc/core/backend.hpp"
 #include "trafficloc/core/error.hpp"
 
 namespace trafficloc {
@@ -32,6 +33,23 @@ void GemmDesc::validate() const {
            "gemm: negative batch stride");
   TL_CHECK(batch == 1 || stride_c >= extent(M, N, ldc_or_dense()) || M * N == 0,
            "gemm: batches of C overlap (stride_c " << stride_c << ")");
+}
+
+void check_gemm_operands(const GemmDesc& d, const BufferSlice& a, const BufferSlice& b, const BufferSlice& c,
+                         const BufferSlice& bias) {
+  d.validate();
+  TL_CHECK(a && b && c, "gemm: A, B and C must be given");
+  TL_CHECK(d.bias == BiasMode::None || bias, "gemm: a bias mode is set but no bias buffer given");
+  auto fits = [](const BufferSlice& s, int64_t elems, const char* what) {
+    TL_CHECK(s.offset % 4 == 0, "gemm: operand " << what << " offset " << s.offset << " is not float-aligned");
+    TL_CHECK(s.offset + std::size_t(elems) * 4 <= s.buffer->size_bytes(),
+             "gemm: operand " << what << " needs " << elems << " floats past offset " << s.offset
+                              << " but its buffer has " << s.buffer->size_bytes() << " bytes");
+  };
+  fits(a, d.a_extent(), "A");
+  fits(b, d.b_extent(), "B");
+  fits(c, d.c_extent(), "C");
+  if (d.bias != BiasMode::None) fits(bias, d.bias_extent(), "bias");
 }
 
 const char* to_string(Activation a) {

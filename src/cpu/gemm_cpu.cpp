@@ -61,17 +61,7 @@ void one_product(const GemmDesc& d, const float* a, const float* b, float* c, co
 
 void CpuBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSlice& b, const BufferSlice& c,
                       const BufferSlice& bias) {
-  d.validate();
-  TL_CHECK(a && b && c, "gemm: A, B and C must be given");
-  TL_CHECK(d.bias == BiasMode::None || bias, "gemm: a bias mode is set but no bias buffer given");
-  auto fits = [](const BufferSlice& s, int64_t elems, const char* what) {
-    TL_CHECK(s.offset + std::size_t(elems) * 4 <= s.buffer->size_bytes(),
-             "gemm: operand " << what << " needs " << elems << " floats but its buffer is too small");
-  };
-  fits(a, d.a_extent(), "A");
-  fits(b, d.b_extent(), "B");
-  fits(c, d.c_extent(), "C");
-  if (d.bias != BiasMode::None) fits(bias, d.bias_extent(), "bias");
+  check_gemm_operands(d, a, b, c, bias);
   if (d.M == 0 || d.N == 0) return;
 
   const float* pa = data(a);

@@ -69,19 +69,7 @@ GemmVariant VulkanBackend::gemm_variant() const {
 
 void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSlice& b, const BufferSlice& c,
                          const BufferSlice& bias) {
-  d.validate();
-  TL_CHECK(a && b && c, "gemm: A, B and C must be given");
-  TL_CHECK(d.bias == BiasMode::None || bias, "gemm: a bias mode is set but no bias buffer given");
-  auto fits = [](const BufferSlice& s, int64_t elems, const char* what) {
-    TL_CHECK(s.offset + std::size_t(elems) * 4 <= s.buffer->size_bytes(),
-             "gemm: operand " << what << " needs " << elems << " floats past offset " << s.offset
-                              << " but its buffer has " << s.buffer->size_bytes() << " bytes");
-    TL_CHECK(s.offset % 4 == 0, "gemm: operand " << what << " offset is not float-aligned");
-  };
-  fits(a, d.a_extent(), "A");
-  fits(b, d.b_extent(), "B");
-  fits(c, d.c_extent(), "C");
-  if (d.bias != BiasMode::None) fits(bias, d.bias_extent(), "bias");
+  check_gemm_operands(d, a, b, c, bias);
   TL_CHECK(d.c_extent() < (int64_t(1) << 31) && d.a_extent() < (int64_t(1) << 31) && d.b_extent() < (int64_t(1) << 31),
            "gemm: operands over 2^31 elements are not supported on Vulkan");
   if (d.M == 0 || d.N == 0) return;
@@ -116,39 +104,25 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
     return op;
   };
 
-  const int64_t lda = d.lda_or_dense(), ldb = d.ldb_or_dense();
-  // A: direct when rows are texel-aligned runs of K.
-  Operand A;
-  {
+  // An operand is used in place when its rows are texel-aligned runs of the packed row length
+  // (and, for B, K needs no zero rows of padding); otherwise it is packed first.
+  auto operand = [&](const BufferSlice& src, bool in_place_ok, int64_t ld, int64_t batch_stride, int64_t rows_out,
+                     int64_t cols4_out, int64_t rows, int64_t cols, bool transposed) {
     int64_t rem = 0;
-    BufferSlice base = rebase(a, rem);
-    const bool direct = !d.trans_a && d.K % 4 == 0 && lda % 4 == 0 && rem % 4 == 0 && d.stride_a % 4 == 0;
-    if (direct) {
-      A.slice = base;
-      A.offset4 = int32_t(rem / 4);
-      A.ld4 = int32_t(lda / 4);
-      A.stride4 = int32_t(d.stride_a / 4);
-    } else {
-      A = d.trans_a ? pack(a, d.M, K4, d.M, d.K, 1, lda, d.stride_a) : pack(a, d.M, K4, d.M, d.K, lda, 1, d.stride_a);
+    BufferSlice base = rebase(src, rem);
+    if (in_place_ok && !transposed && ld % 4 == 0 && rem % 4 == 0 && batch_stride % 4 == 0) {
+      Operand op;
+      op.slice = base;
+      op.offset4 = int32_t(rem / 4);
+      op.ld4 = int32_t(ld / 4);
+      op.stride4 = int32_t(batch_stride / 4);
+      return op;
     }
-  }
-  // B: direct when rows are texel-aligned runs of N and K needs no zero padding rows.
-  Operand B;
-  {
-    int64_t rem = 0;
-    BufferSlice base = rebase(b, rem);
-    const bool direct = !d.trans_b && d.N % 4 == 0 && d.K % 4 == 0 && ldb % 4 == 0 && rem % 4 == 0 &&
-                        d.stride_b % 4 == 0;
-    if (direct) {
-      B.slice = base;
-      B.offset4 = int32_t(rem / 4);
-      B.ld4 = int32_t(ldb / 4);
-      B.stride4 = int32_t(d.stride_b / 4);
-    } else {
-      B = d.trans_b ? pack(b, 4 * K4, N4, d.K, d.N, 1, ldb, d.stride_b)
-                    : pack(b, 4 * K4, N4, d.K, d.N, ldb, 1, d.stride_b);
-    }
-  }
+    return transposed ? pack(src, rows_out, cols4_out, rows, cols, 1, ld, batch_stride)
+                      : pack(src, rows_out, cols4_out, rows, cols, ld, 1, batch_stride);
+  };
+  Operand A = operand(a, d.K % 4 == 0, d.lda_or_dense(), d.stride_a, d.M, K4, d.M, d.K, d.trans_a);
+  Operand B = operand(b, d.K % 4 == 0 && d.N % 4 == 0, d.ldb_or_dense(), d.stride_b, 4 * K4, N4, d.K, d.N, d.trans_b);
 
   int64_t c_rem = 0, bias_rem = 0;
   BufferSlice c_base = rebase(c, c_rem);

@@ -38,6 +38,11 @@ struct BufferSlice {
   explicit operator bool() const { return buffer != nullptr; }
 };
 
+// Checks that the operands of a GEMM are given and large enough for `desc` (throws
+// trafficloc::Error naming the operand); every backend calls it before running the product.
+void check_gemm_operands(const GemmDesc& desc, const BufferSlice& a, const BufferSlice& b,
+                         const BufferSlice& c, const BufferSlice& bias);
+
 class Backend {
  public:
   virtual ~Backend() = default;
