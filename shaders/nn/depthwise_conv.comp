@@ -1,8 +1,9 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Depthwise convolution, one output pixel per invocation. has_bias = 0: no bias.
+// Depthwise convolution. One invocation per output column of one plane, looping over output
+// rows: neighbouring invocations read neighbouring pixels. has_bias = 0: no bias.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x = 64) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) readonly buffer Wt { REAL w[]; };
 layout(std430, binding = 2) readonly buffer Bs { REAL bias[]; };
@@ -10,18 +11,22 @@ layout(std430, binding = 3) writeonly buffer Y { REAL y[]; };
 layout(push_constant) uniform P { uint N, C, H, W, kh, kw, stride, pad, Ho, Wo, x_off, w_off, b_off, y_off, has_bias; } p;
 void main() {
   uint e = flat_index();
-  if (e >= p.N * p.C * p.Ho * p.Wo) return;
-  uint ox = e % p.Wo, oy = (e / p.Wo) % p.Ho, nc = e / (p.Wo * p.Ho), c = nc % p.C;
-  float acc = p.has_bias != 0u ? LOAD(bias[p.b_off + c]) : 0.0;
+  if (e >= p.N * p.C * p.Wo) return;
+  uint ox = e % p.Wo, nc = e / p.Wo, c = nc % p.C;
+  float b0 = p.has_bias != 0u ? LOAD(bias[p.b_off + c]) : 0.0;
   uint xb = p.x_off + nc * p.H * p.W, wb = p.w_off + c * p.kh * p.kw;
-  for (uint i = 0u; i < p.kh; ++i) {
-    int yy = int(oy * p.stride + i) - int(p.pad);
-    if (yy < 0 || yy >= int(p.H)) continue;
-    for (uint j = 0u; j < p.kw; ++j) {
-      int xx = int(ox * p.stride + j) - int(p.pad);
-      if (xx < 0 || xx >= int(p.W)) continue;
-      acc += LOAD(w[wb + i * p.kw + j]) * LOAD(x[xb + uint(yy) * p.W + uint(xx)]);
+  uint yb = p.y_off + nc * p.Ho * p.Wo + ox;
+  for (uint oy = 0u; oy < p.Ho; ++oy) {
+    float acc = b0;
+    for (uint i = 0u; i < p.kh; ++i) {
+      int yy = int(oy * p.stride + i) - int(p.pad);
+      if (yy < 0 || yy >= int(p.H)) continue;
+      for (uint j = 0u; j < p.kw; ++j) {
+        int xx = int(ox * p.stride + j) - int(p.pad);
+        if (xx < 0 || xx >= int(p.W)) continue;
+        acc += LOAD(w[wb + i * p.kw + j]) * LOAD(x[xb + uint(yy) * p.W + uint(xx)]);
+      }
     }
+    y[yb + oy * p.Wo] = STORE(acc);
   }
-  y[p.y_off + e] = STORE(acc);
 }

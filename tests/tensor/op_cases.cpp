@@ -92,6 +92,10 @@ std::vector<OpCase> op_cases() {
   c.push_back({"slice_rows_reshape", {{6, 4}}, [](const Ts& x) {
                  return Ts{reshape(slice_rows(x[0], 1, 4), {4, 3})};
                }});
+  // Views starting at offsets that are not multiples of the device's binding alignment.
+  c.push_back({"slice_rows_odd_offset", {{5, 3}}, [](const Ts& x) { return Ts{relu(slice_rows(x[0], 1, 4))}; }});
+  c.push_back({"concat_odd_offset", {{1, 1, 1, 3}, {1, 2, 1, 3}},
+               [](const Ts& x) { return Ts{sigmoid(concat_channels({x[0], x[1]}))}; }});
   c.push_back({"composite_reuse", {{4, 5}}, [](const Ts& x) {
                  // A tensor used twice: its gradient must accumulate.
                  return Ts{mul(x[0], sigmoid(x[0]))};

@@ -86,20 +86,31 @@ void CpuKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& 
         const T* img = px + (n * g.C + c) * g.H * g.W;
         const T* wc = pw + c * g.kh * g.kw;
         T* out = py + (n * g.C + c) * g.Ho * g.Wo;
-        for (int64_t oy = 0; oy < g.Ho; ++oy)
-          for (int64_t ox = 0; ox < g.Wo; ++ox) {
-            T acc = pb ? pb[c] : T(0);
-            for (int64_t i = 0; i < g.kh; ++i) {
-              const int64_t yy = oy * g.stride - g.pad + i;
-              if (yy < 0 || yy >= g.H) continue;
-              for (int64_t j = 0; j < g.kw; ++j) {
-                const int64_t xx = ox * g.stride - g.pad + j;
-                if (xx < 0 || xx >= g.W) continue;
-                acc += wc[i * g.kw + j] * img[yy * g.W + xx];
+        for (int64_t oy = 0; oy < g.Ho; ++oy) {
+          T* orow = out + oy * g.Wo;
+          const T b0 = pb ? pb[c] : T(0);
+          for (int64_t ox = 0; ox < g.Wo; ++ox) orow[ox] = b0;
+          // One tap at a time over the output columns whose input column is inside the image:
+          // a contiguous multiply-add the compiler vectorises (stride 1).
+          for (int64_t i = 0; i < g.kh; ++i) {
+            const int64_t yy = oy * g.stride - g.pad + i;
+            if (yy < 0 || yy >= g.H) continue;
+            const T* irow = img + yy * g.W;
+            for (int64_t j = 0; j < g.kw; ++j) {
+              const T wv = wc[i * g.kw + j];
+              // ox*stride - pad + j in [0, W)
+              const int64_t lo = std::max<int64_t>(0, (g.pad - j + g.stride - 1) / g.stride);
+              const int64_t last = g.W - 1 + g.pad - j;  // may be negative on tiny images
+              const int64_t hi = last < 0 ? 0 : std::min<int64_t>(g.Wo, last / g.stride + 1);
+              if (g.stride == 1) {
+                const T* src = irow + j - g.pad;
+                for (int64_t ox = lo; ox < hi; ++ox) orow[ox] += wv * src[ox];
+              } else {
+                for (int64_t ox = lo; ox < hi; ++ox) orow[ox] += wv * irow[ox * g.stride - g.pad + j];
               }
             }
-            out[oy * g.Wo + ox] = acc;
           }
+        }
       }
   });
 }

@@ -17,15 +17,16 @@ void VulkanKernels::attention_forward(const Tensor& q, const Tensor& k, const Te
   const uint32_t gx = u32((Lq + 15) / 16);
   // Texel-buffer loads of K and V where the layout allows it and the device's texel-buffer
   // limit covers the buffers; storage-buffer loads otherwise.
-  const uint64_t texels = std::max(k.buffer()->size_bytes(), v.buffer()->size_bytes()) / 16;
+  const uint64_t texels =
+      std::max(k.buffer()->size_bytes() - base_bytes(k, true), v.buffer()->size_bytes() - base_bytes(v, true)) / 16;
   const bool texel = D % 4 == 0 && k.offset() % 4 == 0 && v.offset() % 4 == 0 &&
                      texels <= ctx.device().max_texel_buffer_elements;
   if (texel) {
     struct { uint32_t Lq, Lk, H, C, q_off, k_off4, v_off4, o_off, l_off; float scale; } p{
-        u32(Lq), u32(Lk), u32(H), u32(C), off(q), u32(k.offset() / 4), u32(v.offset() / 4), off(o), off(lse), scale};
+        u32(Lq), u32(Lk), u32(H), u32(C), off(q), texel_off4(k), texel_off4(v), off(o), off(lse), scale};
     // 8 invocations x 6 queries each per workgroup (QB in the shader).
     ctx.dispatch(vk::Kernel{"nn/attention_texel", {u32(D)}},
-                 {rd(q), vk::texel_in(BufferSlice(k.buffer(), 0)), vk::texel_in(BufferSlice(v.buffer(), 0)), wr(o), wr(lse)},
+                 {rd(q), texel_rd(k), texel_rd(v), wr(o), wr(lse)},
                  p, u32((Lq + 47) / 48), u32(H), u32(B));
     return;
   }

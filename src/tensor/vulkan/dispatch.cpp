@@ -12,6 +12,13 @@ vk::Context& context_of(const Tensor& t) {
   return be->context();
 }
 
+std::size_t binding_alignment(const Tensor& t, bool texel) {
+  const vk::DeviceInfo& info = context_of(t).device();
+  const uint64_t a = texel ? std::max<uint64_t>(16, info.min_texel_buffer_offset_alignment)
+                           : info.min_storage_buffer_offset_alignment;
+  return static_cast<std::size_t>(std::max<uint64_t>(a, t.element_bytes()));
+}
+
 }  // namespace trafficloc::tensor::vulkan
 
 namespace trafficloc::tensor::detail {

@@ -1,6 +1,8 @@
 #pragma once
 // Helpers for recording the tensor kernels on a vk::Context. Buffers are bound whole (offset 0)
 // and views pass their element offsets as push constants, so views need no alignment.
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <initializer_list>
 
@@ -16,10 +18,27 @@ inline uint32_t u32(int64_t v) {
   TL_CHECK(v >= 0 && v <= int64_t(0xffffffffu), "vulkan kernels: size " << v << " exceeds 32 bits");
   return static_cast<uint32_t>(v);
 }
-inline uint32_t off(const Tensor& t) { return u32(t.offset()); }
-inline vk::Binding rd(const Tensor& t) { return vk::in(BufferSlice(t.buffer(), 0)); }
-inline vk::Binding wr(const Tensor& t) { return vk::out(BufferSlice(t.buffer(), 0)); }
-inline vk::Binding rw(const Tensor& t) { return vk::inout(BufferSlice(t.buffer(), 0)); }
+// A view is bound from the last aligned offset at or before its first element (so that the
+// binding's range, which devices cap, starts near the data), and the shader is told the
+// remaining element offset.
+std::size_t binding_alignment(const Tensor& t, bool texel);
+inline std::size_t base_bytes(const Tensor& t, bool texel = false) {
+  const std::size_t a = binding_alignment(t, texel);
+  return std::size_t(t.offset()) * t.element_bytes() / a * a;
+}
+inline uint32_t off(const Tensor& t) {
+  return u32(int64_t((std::size_t(t.offset()) * t.element_bytes() - base_bytes(t)) / t.element_bytes()));
+}
+inline vk::Binding rd(const Tensor& t) { return vk::in(BufferSlice(t.buffer(), base_bytes(t))); }
+inline vk::Binding wr(const Tensor& t) { return vk::out(BufferSlice(t.buffer(), base_bytes(t))); }
+inline vk::Binding rw(const Tensor& t) { return vk::inout(BufferSlice(t.buffer(), base_bytes(t))); }
+// RGBA32F texel binding and the view's offset in 16-byte texels (offset must be a multiple of 4).
+inline vk::Binding texel_rd(const Tensor& t) {
+  return vk::texel_in(BufferSlice(t.buffer(), base_bytes(t, true)));
+}
+inline uint32_t texel_off4(const Tensor& t) {
+  return u32(int64_t((std::size_t(t.offset()) * 4 - base_bytes(t, true)) / 16));
+}
 
 // Records a 1-D dispatch of n invocations (local size `local`), spread over a 2-D grid when
 // the group count exceeds the 65535 that every device supports in x.

@@ -15,12 +15,12 @@ GeomPush geom(const detail::Kernels::ConvGeom& g) {
 
 void VulkanKernels::im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) {
   struct { GeomPush g; uint32_t x_off, c_off; } p{geom(g), off(x), off(cols)};
-  run_1d(x, "nn/im2col", {rd(x), wr(cols)}, p, g.N * g.C * g.kh * g.kw * g.Ho * g.Wo, 256);
+  run_1d(x, "nn/im2col", {rd(x), wr(cols)}, p, g.N * g.C * g.kh * g.kw * g.Wo, 64);
 }
 
 void VulkanKernels::col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) {
   struct { GeomPush g; uint32_t c_off, x_off; } p{geom(g), off(cols), off(x)};
-  run_1d(x, "nn/col2im", {rd(cols), wr(x)}, p, g.N * g.C * g.H * g.W, 256);
+  run_1d(x, "nn/col2im", {rd(cols), wr(x)}, p, g.N * g.C * g.W, 64);
 }
 
 void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& b,
@@ -28,7 +28,7 @@ void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tenso
   const Tensor& bias = b.defined() ? b : w;
   struct { GeomPush g; uint32_t x_off, w_off, b_off, y_off, has_bias; } p{
       geom(g), off(x), off(w), off(bias), off(y), b.defined() ? 1u : 0u};
-  run_1d(x, "nn/depthwise_conv", {rd(x), rd(w), rd(bias), wr(y)}, p, g.N * g.C * g.Ho * g.Wo, 256);
+  run_1d(x, "nn/depthwise_conv", {rd(x), rd(w), rd(bias), wr(y)}, p, g.N * g.C * g.Wo, 64);
 }
 
 void VulkanKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy,
