@@ -1,4 +1,6 @@
 // Vulkan kernels for image ops.
+#include <algorithm>
+
 #include "dispatch.hpp"
 #include "vulkan_kernels.hpp"
 
@@ -28,7 +30,12 @@ void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tenso
   const Tensor& bias = b.defined() ? b : w;
   struct { GeomPush g; uint32_t x_off, w_off, b_off, y_off, has_bias; } p{
       geom(g), off(x), off(w), off(bias), off(y), b.defined() ? 1u : 0u};
-  run_1d(x, "nn/depthwise_conv", {rd(x), rd(w), rd(bias), wr(y)}, p, g.N * g.C * g.Wo, 64);
+  const int64_t n = g.N * g.C * g.Wo;
+  const int64_t groups = (n + 63) / 64;
+  const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, 65535));
+  // The kernel size is a specialization constant (taps in registers).
+  context_of(x).dispatch(vk::Kernel{"nn/depthwise_conv", {u32(g.kh), u32(g.kw)}}, {rd(x), rd(w), rd(bias), wr(y)}, p,
+                         gx, u32((groups + gx - 1) / gx), 1);
 }
 
 void VulkanKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy,
