@@ -47,6 +47,7 @@ int run_synth(const Args& args) {
        {"overwrite", "replace an existing dataset folder", false, ""},
        {"resume", "continue an interrupted run, keeping finished intersections", false, ""},
        {"max-intersections", "stop after generating this many intersections (resume later)", true, "-1"},
+       {"only", "comma-separated intersection names: generate only these (the rest can follow with --resume)", true, ""},
        {"quiet", "no progress lines", false, ""}});
   if (!p.parse(args)) return 0;
   if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
@@ -71,6 +72,18 @@ int run_synth(const Args& args) {
   options.resume = p.has("resume");
   if (options.overwrite && options.resume) throw UsageError("--overwrite and --resume exclude each other");
   options.max_intersections = p.get_int("max-intersections");
+  if (p.has("only")) {
+    std::string list = p.get("only"), item;
+    for (std::size_t i = 0; i <= list.size(); ++i) {
+      if (i == list.size() || list[i] == ',') {
+        if (!item.empty()) options.only.push_back(item);
+        item.clear();
+      } else {
+        item += list[i];
+      }
+    }
+    if (options.only.empty()) throw UsageError("--only expects intersection names, e.g. city_01,downtown_01");
+  }
   const bool quiet = p.has("quiet");
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);
   options.progress = [&](const sim::GenerationProgress& g) {

@@ -1,5 +1,6 @@
 #include "trafficloc/sim/dataset_generator.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -10,9 +11,9 @@
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/geometry/point_cloud_io.hpp"
-#include "trafficloc/geometry/voxel_downsample.hpp"
 #include "trafficloc/io/image.hpp"
 #include "trafficloc/sim/intersection_scene.hpp"
+#include "trafficloc/sim/map_voxel_grid.hpp"
 #include "trafficloc/sim/random.hpp"
 #include "trafficloc/sim/ray_caster.hpp"
 #include "trafficloc/sim/renderer.hpp"
@@ -153,7 +154,7 @@ io::IntersectionRecord generate_intersection(const std::string& folder, const In
                                                 settings.lidar, Eigen::AlignedBox3f(rec.crop_min, rec.crop_max),
                                                 derive_seed(spec.seed, {10}), settings.threads, &stats);
     TL_CHECK(!raw.empty(), spec.name << ": the LiDAR drive saw nothing inside the crop");
-    map = voxel_downsample(raw, settings.voxel);
+    map = voxel_grid_centroids(raw, settings.voxel);
     rec.lidar_rays = stats.rays;
     rec.lidar_returns = stats.returns;
     rec.lidar_drive_m = stats.drive_length;
@@ -294,8 +295,13 @@ GenerationReport generate_dataset(const std::string& root_str, const GeneratorSe
 
   GenerationReport report;
   GenerationProgress progress;
-  progress.intersections_total = int(settings.intersections.size());
-  progress.images_total = total_images(settings);
+  progress.intersections_total = 0;
+  for (const auto& spec : settings.intersections) {
+    if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), spec.name) == options.only.end())
+      continue;
+    ++progress.intersections_total;
+    for (Split sp : spec.splits) progress.images_total += settings.protocol.of(sp).count();
+  }
   const auto start = clock::now();
   std::size_t generated_images = 0;
   auto report_progress = [&] {
@@ -305,7 +311,14 @@ GenerationReport generate_dataset(const std::string& root_str, const GeneratorSe
     progress.eta_s = progress.images_per_s > 0 ? left / progress.images_per_s : 0;
     if (options.progress) options.progress(progress);
   };
+  for (const auto& name : options.only) {
+    bool known = false;
+    for (const auto& spec : settings.intersections) known = known || spec.name == name;
+    TL_CHECK(known, "preset " << settings.preset << " has no intersection named '" << name << "'");
+  }
   for (const auto& spec : settings.intersections) {
+    if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), spec.name) == options.only.end())
+      continue;
     const fs::path dir = root / spec.name;
     std::size_t images = 0;
     for (Split sp : spec.splits) images += settings.protocol.of(sp).count();

@@ -54,7 +54,7 @@ class Generator : public ::testing::Test {
     base_ = fs::temp_directory_path() / ("trafficloc_gen_" + std::to_string(::getpid()));
     fs::remove_all(base_);
     fs::create_directories(base_);
-    // Run A: interrupted after one intersection, then resumed. Run B: in one go.
+    // Run A: interrupted after one intersection, then resumed. Run B: in one go, one thread.
     GenerateOptions first;
     first.max_intersections = 1;
     const auto r1 = generate_dataset((base_ / "a").string(), tiny_settings(), first);
@@ -63,7 +63,9 @@ class Generator : public ::testing::Test {
     resume.resume = true;
     const auto r2 = generate_dataset((base_ / "a").string(), tiny_settings(), resume);
     resumed_skipped_ = r2.skipped, resumed_generated_ = r2.generated;
-    generate_dataset((base_ / "b").string(), tiny_settings());
+    GeneratorSettings one_thread = tiny_settings();
+    one_thread.threads = 1;  // the bytes must not depend on the number of threads
+    generate_dataset((base_ / "b").string(), one_thread);
   }
   static void TearDownTestSuite() { fs::remove_all(base_); }
 
@@ -75,7 +77,7 @@ int Generator::first_generated_ = 0, Generator::resumed_skipped_ = 0, Generator:
 
 }  // namespace
 
-TEST_F(Generator, SameSeedGivesByteIdenticalDatasetsEvenAfterAResume) {
+TEST_F(Generator, SameSeedGivesByteIdenticalDatasetsAfterAResumeAndOnOneThread) {
   EXPECT_EQ(first_generated_, 1);
   EXPECT_EQ(resumed_skipped_, 1);
   EXPECT_EQ(resumed_generated_, 1);
@@ -83,6 +85,22 @@ TEST_F(Generator, SameSeedGivesByteIdenticalDatasetsEvenAfterAResume) {
   ASSERT_EQ(fa, fb);
   EXPECT_GT(fa.size(), 40u);
   for (const auto& f : fa) EXPECT_EQ(bytes(base_ / "a" / f), bytes(base_ / "b" / f)) << f;
+}
+
+TEST_F(Generator, OnlySelectedIntersectionsAndUnknownNames) {
+  GenerateOptions only;
+  only.only = {"downtown_01"};
+  const auto r = generate_dataset((base_ / "d").string(), tiny_settings(), only);
+  EXPECT_EQ(r.generated, 1);
+  EXPECT_TRUE(fs::exists(base_ / "d" / "downtown_01" / "intersection.json"));
+  EXPECT_FALSE(fs::exists(base_ / "d" / "old_town_01"));
+  // The same files as in the full run.
+  for (const auto& f : files_under(base_ / "d" / "downtown_01"))
+    EXPECT_EQ(bytes(base_ / "d" / "downtown_01" / f), bytes(base_ / "a" / "downtown_01" / f)) << f;
+  GenerateOptions unknown;
+  unknown.only = {"atlantis_01"};
+  unknown.resume = true;
+  EXPECT_THROW(generate_dataset((base_ / "d").string(), tiny_settings(), unknown), Error);
 }
 
 TEST_F(Generator, RefusesToOverwriteUnlessAsked) {

@@ -62,6 +62,7 @@ struct GenerateOptions {
   bool overwrite = false;  // remove an existing dataset folder first
   bool resume = false;     // keep finished intersections of an existing dataset with the same settings
   int max_intersections = -1;  // stop after generating this many (the rest can be resumed)
+  std::vector<std::string> only;  // generate only these intersections (empty: all)
   std::function<void(const GenerationProgress&)> progress;
 };
 
