@@ -86,5 +86,21 @@ TEST(TransformerTraining, LossFallsTenfoldAndBackendsAgree) {
               vk_loss.front(), vk_loss.back());
 }
 
+TEST(TransformerTraining, ForwardAndBackwardRecordIntoOneSubmission) {
+  vk::VulkanBackend be;
+  TransformerLayer layer(be, C, 2, 32, true, 3);
+  std::vector<float> xv(B * L * C, 0.3f), cv(B * Lc * C, -0.1f);
+  Tensor x = Tensor::from_host(be, {B, L, C}, std::span<const float>(xv));
+  Tensor ctx = Tensor::from_host(be, {B, Lc, C}, std::span<const float>(cv));
+  be.finish();
+  const uint64_t submits = be.context().submit_count();
+  Tensor y = layer(x, ctx);
+  backward(y);  // seeds ones
+  EXPECT_EQ(be.context().submit_count(), submits);  // nothing submitted yet: one command buffer
+  const std::vector<float> g = layer.mlp.fc2.weight.grad().to_host();
+  EXPECT_EQ(be.context().submit_count(), submits + 1);
+  for (float v : g) EXPECT_TRUE(std::isfinite(v));
+}
+
 }  // namespace
 }  // namespace trafficloc::nn
