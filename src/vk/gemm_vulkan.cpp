@@ -17,7 +17,7 @@ namespace {
 // lavapipe (llvmpipe runs the 8 lanes as one 256-bit SIMD thread). TRAFFICLOC_GEMM_TILE=
 // "lanes,tm,tn4,ku" overrides it, for tuning on other devices.
 struct Tile {
-  uint32_t lanes = 8, tm = 16, tn4 = 2, ku = 1;
+  uint32_t lanes = 8, tm = 16, tn4 = 2, ku = 2;
 };
 
 Tile gemm_tile() {
@@ -28,7 +28,7 @@ Tile gemm_tile() {
         o.lanes <= 1024 && o.tm <= 64 && o.tn4 <= 16 && o.ku <= 16)
       t = o;
     else
-      throw Error(std::string("TRAFFICLOC_GEMM_TILE must be 'lanes,tm,tn4,ku' (e.g. 8,16,2,1), got '") + e + "'");
+      throw Error(std::string("TRAFFICLOC_GEMM_TILE must be 'lanes,tm,tn4,ku' (e.g. 8,16,2,2), got '") + e + "'");
   }
   return t;
 }
