@@ -70,6 +70,7 @@ std::vector<Workload> workloads() {
                       v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3, true);
                  auto g = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 4);
                  return std::function<void(const std::function<void()>&)>([=](const std::function<void()>& mark) {
+                   for (Tensor t : {q, k, v}) t.zero_grad();  // time the backward, not accumulation
                    Tensor o = attention(q, k, v, kHeads).out;
                    o.backend().finish();
                    mark();

@@ -36,18 +36,35 @@ void VulkanKernels::attention_forward(const Tensor& q, const Tensor& k, const Te
   ctx.dispatch(vk::Kernel{"nn/attention", {u32(D)}}, {rd(q), rd(k), rd(v), wr(o), wr(lse)}, p, gx, u32(H), u32(B));
 }
 
+namespace {
+// Rows (head, query) over workgroup y (and z past 65535), keys over x.
+void row_grid(int64_t rows, int64_t Lk, uint32_t& gx, uint32_t& gy, uint32_t& gz) {
+  gx = u32((Lk + 63) / 64);
+  gy = static_cast<uint32_t>(std::min<int64_t>(rows, 65535));
+  gz = u32((rows + gy - 1) / gy);
+}
+}  // namespace
+
 void VulkanKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t H, int64_t Lq,
                                     int64_t Lk, float scale) {
   struct { uint32_t rows, Lk, s_off, l_off; float scale; } p{u32(H * Lq), u32(Lk), off(s), off(lse), scale};
-  run_1d(s, "nn/attention_probs", {rw(s), rd(lse)}, p, H * Lq * Lk, 256);
+  uint32_t gx, gy, gz;
+  row_grid(H * Lq, Lk, gx, gy, gz);
+  context_of(s).dispatch(vk::Kernel{"nn/attention_probs"}, {rw(s), rd(lse)}, p, gx, gy, gz);
 }
 
 void VulkanKernels::attention_dscores(const Tensor& prob, const Tensor& dp, const Tensor& o,
                                       const Tensor& go, int64_t H, int64_t Lq, int64_t Lk,
                                       int64_t D, float scale) {
-  struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off; float scale; } p{
-      u32(H), u32(Lq), u32(Lk), u32(D), off(prob), off(dp), off(o), off(go), scale};
-  run_1d(prob, "nn/attention_dscores", {rd(prob), rw(dp), rd(o), rd(go)}, p, H * Lq, 64);
+  Tensor rowdot = Tensor::empty(prob.backend(), {H * Lq});
+  struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off, mode; float scale; } p{
+      u32(H), u32(Lq), u32(Lk), u32(D), off(prob), off(dp), off(o), off(go), off(rowdot), 0u, scale};
+  run_1d(prob, "nn/attention_dscores", {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, H * Lq, 64);
+  p.mode = 1u;
+  uint32_t gx, gy, gz;
+  row_grid(H * Lq, Lk, gx, gy, gz);
+  context_of(prob).dispatch(vk::Kernel{"nn/attention_dscores"}, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p,
+                            gx, gy, gz);
 }
 
 }  // namespace trafficloc::tensor::vulkan
