@@ -41,6 +41,8 @@ RgbImage preview_intersection(const io::Dataset& dataset, const io::Intersection
     const std::size_t idx = std::min(i, rec.images.size() - 1);
     const auto& im = rec.images[idx];
     cv::Mat panel = as_mat(dataset.image(rec, idx));
+    const double s = double(options.panel_width) / panel.cols;
+    if (s != 1.0) cv::resize(panel, panel, cv::Size(), s, s, s < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
     const auto projected = project_points(map.xyz, im.K, im.T_cam_world);
     std::vector<std::uint8_t> visible;
     if (!im.depth.empty()) {
@@ -49,16 +51,16 @@ RgbImage preview_intersection(const io::Dataset& dataset, const io::Intersection
       visible.resize(projected.size());
       for (std::size_t p = 0; p < projected.size(); ++p) visible[p] = projected[p].in_frustum;
     }
-    for (std::size_t p = 0; p < projected.size(); p += 3) {
+    // Dots drawn on the shown panel; fewer of them on smaller panels so the image stays visible.
+    const std::size_t stride = std::max<std::size_t>(6, std::size_t(8.0 / (s * s)));
+    for (std::size_t p = 0; p < projected.size(); p += stride) {
       if (!visible[p]) continue;
       const auto& q = projected[p];
-      const cv::Point c(int(std::lround(q.pixel.x())), int(std::lround(q.pixel.y())));
-      panel.at<cv::Vec3b>(c) = cv::Vec3b(0, 0, 0);
+      const cv::Point c(int(std::lround((q.pixel.x() + 0.5) * s - 0.5)), int(std::lround((q.pixel.y() + 0.5) * s - 0.5)));
+      if (c.x < 0 || c.y < 0 || c.x >= panel.cols || c.y >= panel.rows) continue;
       const cv::Scalar col = ramp(std::log(std::max(q.depth, 2.0) / 2.0) / std::log(40.0));
       panel.at<cv::Vec3b>(c) = cv::Vec3b(uchar(col[0]), uchar(col[1]), uchar(col[2]));
     }
-    const double s = double(options.panel_width) / panel.cols;
-    cv::resize(panel, panel, cv::Size(), s, s, cv::INTER_AREA);
     char label[96];
     std::snprintf(label, sizeof label, "%s h=%.1f yaw=%.0f pitch=%.0f", im.split.c_str(), im.height, im.yaw_deg,
                   im.pitch_deg);
