@@ -64,7 +64,7 @@ std::vector<Workload> workloads() {
                    attention(q, k, v, kHeads);
                  });
                }});
-  w.push_back({"attention_bwd", "its backward (recomputed P, 5 GEMMs)", 1.25 * att, 0, [](Backend& be) {
+  w.push_back({"attention_bwd", "its backward (recomputes P; flops counted as 5 products)", 1.25 * att, 0, [](Backend& be) {
                  auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1, true),
                       k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2, true),
                       v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3, true);

@@ -48,6 +48,11 @@ std::vector<OpCase> op_cases() {
   // Head dimension 4: the texel-buffer variant of the fused kernel on Vulkan (3 above: storage).
   c.push_back({"attention_d4", {{2, 9, 8}, {2, 17, 8}, {2, 17, 8}},
                [](const Ts& x) { return Ts{attention(x[0], x[1], x[2], 2).out}; }, 1.5, 5e-5});
+  c.push_back({"attention_logits_d4", {{2, 11, 12}, {2, 6, 12}, {2, 6, 12}},
+               [](const Ts& x) {
+                 AttentionResult r = attention(x[0], x[1], x[2], 3, {2, 0});
+                 return Ts{r.out, r.logits};
+               }, 1.5, 5e-5});
   c.push_back({"attention_logits", {{1, 3, 6}, {1, 1, 6}, {1, 1, 6}},
                [](const Ts& x) {
                  AttentionResult r = attention(x[0], x[1], x[2], 2, {1});

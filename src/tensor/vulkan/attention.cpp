@@ -36,6 +36,51 @@ void VulkanKernels::attention_forward(const Tensor& q, const Tensor& k, const Te
   ctx.dispatch(vk::Kernel{"nn/attention", {u32(D)}}, {rd(q), rd(k), rd(v), wr(o), wr(lse)}, p, gx, u32(H), u32(B));
 }
 
+bool VulkanKernels::attention_backward(const Tensor& q, const Tensor& k, const Tensor& v,
+                                       const Tensor& o, const Tensor& lse, const Tensor& go,
+                                       const Tensor& glogits, const std::vector<int>& head_to_logit,
+                                       const Tensor& gq, const Tensor& gk, const Tensor& gv,
+                                       int64_t B, int64_t Lq, int64_t Lk, int64_t H, int64_t D,
+                                       float scale) {
+  vk::Context& ctx = context_of(q);
+  int64_t nl = 0;
+  for (int s : head_to_logit) nl += s >= 0;
+  // The fused kernels read q, k, v, dO as RGBA32F texels and take at most 8 logit slots.
+  bool fits = D % 4 == 0 && D <= 128 && (nl == 0 || H <= 8) && B <= 65535 && H <= 65535;
+  for (const Tensor* t : {&q, &k, &v, &go}) {
+    fits = fits && t->offset() % 4 == 0 &&
+           (t->buffer()->size_bytes() - base_bytes(*t, true)) / 16 <= ctx.device().max_texel_buffer_elements;
+  }
+  if (!fits) return false;
+  const int64_t C = H * D;
+  // rowdot[b, h, i] = <dO, O> of each output row.
+  Tensor rowdot = Tensor::empty(q.backend(), {B * H * Lq});
+  for (int64_t b = 0; b < B; ++b) {
+    const Tensor ob = o.view({o.numel()}).rows(b * Lq * C, (b + 1) * Lq * C);
+    const Tensor gb = go.view({go.numel()}).rows(b * Lq * C, (b + 1) * Lq * C);
+    const Tensor rb = rowdot.rows(b * H * Lq, (b + 1) * H * Lq);
+    struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off, mode; float scale; } pr{
+        u32(H), u32(Lq), u32(Lk), u32(D), off(ob), off(ob), off(ob), off(gb), off(rb), 0u, scale};
+    run_1d(ob, "nn/attention_dscores", {rd(ob), rw(rb), rd(ob), rd(gb), rw(rb)}, pr, H * Lq, 64);
+  }
+  struct Push {
+    uint32_t Lq, Lk, H, C, q_off4, k_off4, v_off4, go_off4, l_off, rd_off, glog_off, nl, out_off, out2_off;
+    float scale;
+    int32_t logit_slot[8];
+  } p{u32(Lq), u32(Lk), u32(H), u32(C), texel_off4(q), texel_off4(k), texel_off4(v), texel_off4(go),
+      off(lse), off(rowdot), off(glogits), u32(nl), off(gk), off(gv), scale, {-1, -1, -1, -1, -1, -1, -1, -1}};
+  for (int64_t h = 0; h < std::min<int64_t>(H, 8); ++h) p.logit_slot[h] = head_to_logit[h];
+  ctx.dispatch(vk::Kernel{"nn/attention_backward_kv", {u32(D)}},
+               {texel_rd(q), texel_rd(k), texel_rd(v), texel_rd(go), rd(lse), rd(rowdot), rd(glogits), wr(gk), wr(gv)},
+               p, u32((Lk + 15) / 16), u32(H), u32(B));  // 8 lanes x 2 keys
+  p.out_off = off(gq);
+  p.out2_off = 0;
+  ctx.dispatch(vk::Kernel{"nn/attention_backward_q", {u32(D)}},
+               {texel_rd(q), texel_rd(k), texel_rd(v), texel_rd(go), rd(lse), rd(rowdot), rd(glogits), wr(gq)},
+               p, u32((Lq + 31) / 32), u32(H), u32(B));  // 8 lanes x 4 queries
+  return true;
+}
+
 namespace {
 // Rows (head, query) over workgroup y (and z past 65535), keys over x.
 void row_grid(int64_t rows, int64_t Lk, uint32_t& gx, uint32_t& gy, uint32_t& gz) {

@@ -27,6 +27,7 @@ class VulkanKernels final : public detail::Kernels {
   void attention_forward(const Tensor& q, const Tensor& k, const Tensor& v, const Tensor& o, const Tensor& lse, int64_t B, int64_t Lq, int64_t Lk, int64_t H, int64_t D, float scale) override;
   void attention_probs(const Tensor& s, const Tensor& lse, int64_t H, int64_t Lq, int64_t Lk, float scale) override;
   void attention_dscores(const Tensor& p, const Tensor& dp, const Tensor& o, const Tensor& go, int64_t H, int64_t Lq, int64_t Lk, int64_t D, float scale) override;
+  bool attention_backward(const Tensor& q, const Tensor& k, const Tensor& v, const Tensor& o, const Tensor& lse, const Tensor& go, const Tensor& glogits, const std::vector<int>& head_to_logit, const Tensor& gq, const Tensor& gk, const Tensor& gv, int64_t B, int64_t Lq, int64_t Lk, int64_t H, int64_t D, float scale) override;
   void im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) override;
   void col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) override;
   void depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& b, const Tensor& y, const ConvGeom& g) override;
