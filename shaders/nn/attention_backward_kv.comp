@@ -7,7 +7,7 @@
 layout(local_size_x = 8) in;
 layout(constant_id = 0) const uint HEAD_DIM = 64;
 const uint D4 = HEAD_DIM / 4u;
-const uint KB = 2u;
+const uint KB = 4u;
 const uint LANES = 8u;
 layout(set = 0, binding = 0) uniform samplerBuffer Q;
 layout(set = 0, binding = 1) uniform samplerBuffer K;

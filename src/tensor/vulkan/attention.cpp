@@ -72,7 +72,7 @@ bool VulkanKernels::attention_backward(const Tensor& q, const Tensor& k, const T
   for (int64_t h = 0; h < std::min<int64_t>(H, 8); ++h) p.logit_slot[h] = head_to_logit[h];
   ctx.dispatch(vk::Kernel{"nn/attention_backward_kv", {u32(D)}},
                {texel_rd(q), texel_rd(k), texel_rd(v), texel_rd(go), rd(lse), rd(rowdot), rd(glogits), wr(gk), wr(gv)},
-               p, u32((Lk + 15) / 16), u32(H), u32(B));  // 8 lanes x 2 keys
+               p, u32((Lk + 31) / 32), u32(H), u32(B));  // 8 lanes x 4 keys
   p.out_off = off(gq);
   p.out2_off = 0;
   ctx.dispatch(vk::Kernel{"nn/attention_backward_q", {u32(D)}},
