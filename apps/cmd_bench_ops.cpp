@@ -64,6 +64,15 @@ std::vector<Workload> workloads() {
                    attention(q, k, v, kHeads);
                  });
                }});
+  w.push_back({"attention_unfused", "baseline: batched QK^T GEMM + softmax + PV GEMM, heads (4, L, 64)", att, 0,
+               [](Backend& be) {
+                 auto q = random_tensor(be, {kHeads, kQ, kHeadDim}, 1), k = random_tensor(be, {kHeads, kK, kHeadDim}, 2),
+                      v = random_tensor(be, {kHeads, kK, kHeadDim}, 3);
+                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                   NoGradGuard ng;
+                   matmul(softmax(scale(matmul(q, k, false, true), 0.125f)), v);
+                 });
+               }});
   w.push_back({"attention_bwd", "its backward (recomputes P; flops counted as 5 products)", 1.25 * att, 0, [](Backend& be) {
                  auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1, true),
                       k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2, true),
