@@ -74,6 +74,7 @@ class Tensor {
   Tensor detach() const;
 
  private:
+  static Tensor empty_for_upload(Backend& backend, Shape shape, DType dtype);
   BufferPtr buffer_;
   Shape shape_;
   int64_t offset_ = 0;
