@@ -1,5 +1,6 @@
-// Vulkan kernels for attention: the fused forward (texel-buffer or storage-buffer loads) and
-// the two elementwise backward steps.
+// Vulkan kernels for attention: the fused forward (texel-buffer or storage-buffer loads), the
+// fused backward (texel layouts), and the elementwise steps of the GEMM formulation of the
+// backward that the op falls back to for other layouts.
 #include <algorithm>
 
 #include "dispatch.hpp"
