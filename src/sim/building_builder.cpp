@@ -236,16 +236,19 @@ void add_front_fence(BuildContext& ctx, const Vector2f& a, const Vector2f& b, st
   if (len < 2.f) return;
   const Vector2f u = d / len;
   const float gap0 = len * 0.5f - 1.6f, gap1 = len * 0.5f + 1.6f;
-  const bool hedge = ctx.rng.chance(0.4);
-  const Surface surf = hedge ? surface(Material::foliage, {0.08f, 0.2f, 0.05f}, id)
-                          : surface(Material::metal, ctx.rng.chance(0.5) ? Vector3f(0.7f, 0.7f, 0.68f)
-                                                                         : Vector3f(0.3f, 0.2f, 0.12f), id);
-  const float h = hedge ? 1.2f : 1.0f, t = hedge ? 0.7f : 0.06f;
+  // A hedge, a low stone wall or a fence with posts.
+  const double kind = ctx.rng.uniform();
+  const bool hedge = kind < 0.35, wall = !hedge && kind < 0.6;
+  const Surface surf = hedge  ? surface(Material::foliage, {0.08f, 0.2f, 0.05f}, id)
+                       : wall ? surface(Material::stone, pick(ctx.rng, {{0.45f, 0.42f, 0.38f}, {0.5f, 0.4f, 0.3f}}), id)
+                              : surface(Material::metal, ctx.rng.chance(0.5) ? Vector3f(0.7f, 0.7f, 0.68f)
+                                                                             : Vector3f(0.3f, 0.2f, 0.12f), id);
+  const float h = hedge ? 1.2f : wall ? 0.9f : 1.0f, t = hedge ? 0.7f : wall ? 0.3f : 0.06f;
   for (auto [s0, s1] : {std::pair{0.f, gap0}, std::pair{gap1, len}}) {
     if (s1 - s0 < 0.5f) continue;
     const Vector2f c = a + 0.5f * (s0 + s1) * u;
     ctx.mesh.add_box(c, 0, {s1 - s0, t, h}, yaw_of(u), surf);
-    if (!hedge)
+    if (!hedge && !wall)
       for (float s = s0; s <= s1; s += 2.5f)
         ctx.mesh.add_box(a + s * u, 0, {0.1f, 0.1f, h + 0.15f}, yaw_of(u), surf);
   }
