@@ -30,15 +30,15 @@ Tensor random_tensor(Backend& be, Shape shape, uint32_t seed, bool grad = false)
   return t;
 }
 
-// One benchmark: `prepare` builds inputs on a backend and returns the timed step; the step
-// may return work done before the timed part (e.g. the forward of a backward benchmark) by
-// calling `mark()` when the timed part starts.
+// One benchmark: `prepare` builds inputs on a backend and returns the timed step, which
+// returns its result (compared across the backends) and may exclude work done before the
+// timed part (e.g. the forward of a backward benchmark) by calling `mark()` when it starts.
 struct Workload {
   std::string name;
   std::string what;
   double flops = 0;  // per run; 0 for memory-bound ops (then bytes)
   double bytes = 0;
-  std::function<std::function<void(const std::function<void()>& mark)>(Backend&)> prepare;
+  std::function<std::function<Tensor(const std::function<void()>& mark)>(Backend&)> prepare;
 };
 
 constexpr int64_t kHeads = 4, kQ = 576, kK = 512, kDim = 256, kHeadDim = 64;
@@ -59,18 +59,18 @@ std::vector<Workload> workloads() {
   w.push_back({"attention_fwd", "fused attention, 4 heads, 576 q, 512 k, d 64", att, 0, [](Backend& be) {
                  auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1), k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2),
                       v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3);
-                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
-                   attention(q, k, v, kHeads);
+                   return attention(q, k, v, kHeads).out;
                  });
                }});
   w.push_back({"attention_unfused", "baseline: batched QK^T GEMM + softmax + PV GEMM, heads (4, L, 64)", att, 0,
                [](Backend& be) {
                  auto q = random_tensor(be, {kHeads, kQ, kHeadDim}, 1), k = random_tensor(be, {kHeads, kK, kHeadDim}, 2),
                       v = random_tensor(be, {kHeads, kK, kHeadDim}, 3);
-                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
-                   matmul(softmax(scale(matmul(q, k, false, true), 0.125f)), v);
+                   return matmul(softmax(scale(matmul(q, k, false, true), 0.125f)), v);
                  });
                }});
   w.push_back({"attention_bwd", "its backward (recomputes P; flops counted as 5 products)", 1.25 * att, 0, [](Backend& be) {
@@ -78,12 +78,13 @@ std::vector<Workload> workloads() {
                       k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2, true),
                       v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3, true);
                  auto g = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 4);
-                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>& mark) {
+                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>& mark) {
                    for (Tensor t : {q, k, v}) t.zero_grad();  // time the backward, not accumulation
                    Tensor o = attention(q, k, v, kHeads).out;
                    o.backend().finish();
                    mark();
                    backward(o, g);
+                   return q.grad();
                  });
                }});
   const int64_t hidden = 2 * kDim;
@@ -93,16 +94,18 @@ std::vector<Workload> workloads() {
       auto img_layer = std::make_shared<nn::TransformerLayer>(be, kDim, kHeads, hidden, true, 10);
       auto pts_layer = std::make_shared<nn::TransformerLayer>(be, kDim, kHeads, hidden, true, 50);
       auto img = random_tensor(be, {1, kQ, kDim}, 5), pts = random_tensor(be, {1, kK, kDim}, 6);
-      return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+      return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
         if (!train) {
           NoGradGuard ng;
           Tensor a = (*img_layer)(img, pts);
-          (*pts_layer)(pts, a);
-          return;
+          return (*pts_layer)(pts, a);
         }
+        for (auto* layer : {img_layer.get(), pts_layer.get()})
+          for (Tensor p : layer->parameters()) p.zero_grad();
         Tensor a = (*img_layer)(img, pts);
         Tensor b = (*pts_layer)(pts, a);
         backward({{a, Tensor()}, {b, Tensor()}});
+        return img_layer->self_attn.q.weight.grad();
       });
     };
   };
@@ -111,24 +114,24 @@ std::vector<Workload> workloads() {
   const int64_t H = 144, W = 256;
   w.push_back({"conv2d_3x3", "conv2d 3x3 64->64 at 144x256 (im2col + GEMM)", 2.0 * 64 * 64 * 9 * H * W, 0, [](Backend& be) {
                  auto x = random_tensor(be, {1, 64, H, W}, 7), wt = random_tensor(be, {64, 64, 3, 3}, 8), b = random_tensor(be, {64}, 9);
-                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
-                   conv2d(x, wt, b, 1, 1);
+                   return conv2d(x, wt, b, 1, 1);
                  });
                }});
   w.push_back({"depthwise_3x3", "depthwise 3x3 at 144x256x96", 0, 2.0 * 96 * H * W * 4, [](Backend& be) {
                  auto x = random_tensor(be, {1, 96, H, W}, 10), wt = random_tensor(be, {96, 1, 3, 3}, 11), b = random_tensor(be, {96}, 12);
-                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
-                   depthwise_conv2d(x, wt, b, 1, 1);
+                   return depthwise_conv2d(x, wt, b, 1, 1);
                  });
                }});
   w.push_back({"cosine_window_argmax", "cosine sim 512 x (18x32x256) + window soft-argmax r=2",
                2.0 * 512 * 18 * 32 * 256, 0, [](Backend& be) {
                  auto v = random_tensor(be, {512, 256}, 13), f = random_tensor(be, {256, 18, 32}, 14);
-                 return std::function<void(const std::function<void()>&)>([=](const std::function<void()>&) {
+                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
-                   window_soft_argmax(cosine_similarity_map(v, f), 2, 0.1f);
+                   return window_soft_argmax(cosine_similarity_map(v, f), 2, 0.1f);
                  });
                }});
   return w;
@@ -136,6 +139,7 @@ std::vector<Workload> workloads() {
 
 struct Timing {
   double ms = 0, ms_wall = 0;
+  std::vector<float> result;  // of the last run
 };
 
 Timing time_workload(Backend& be, const Workload& w, int runs, vk::Context* ctx) {
@@ -153,15 +157,17 @@ Timing time_workload(Backend& be, const Workload& w, int runs, vk::Context* ctx)
   be.finish();
   clear_tape();
   std::vector<double> wall, stamps;
+  Tensor result;
   for (int r = 0; r < runs; ++r) {
     mark();
-    step(mark);
+    result = step(mark);
     be.finish();
     wall.push_back(now_ms() - t0);
     if (ctx && ctx->profiling()) stamps.push_back(ctx->profiler().total_us() * 1e-3);
     clear_tape();
   }
   Timing t;
+  t.result = result.to_host();
   t.ms_wall = median(wall);
   t.ms = stamps.empty() ? t.ms_wall : median(stamps);
   return t;
@@ -214,27 +220,36 @@ int run_bench_ops(const Args& args) {
   nlohmann::json out = nlohmann::json::array();
   if (!json)
     std::cout << "vulkan: " << vkb.context().device().name << "\ncpu:    " << cpub.name() << "\n\n"
-              << format("%-22s %10s %10s %10s %10s %10s %8s  %s\n", "op", "vk ms", "vk wall", "vk rate", "cpu ms",
-                        "cpu rate", "vk/cpu", "what");
+              << format("%-22s %10s %10s %10s %10s %10s %8s %8s  %s\n", "op", "vk ms", "vk wall", "vk rate", "cpu ms",
+                        "cpu rate", "vk/cpu", "rel diff", "what");
   for (const Workload& w : all) {
     const Timing tv = time_workload(vkb, w, runs, &vkb.context());
     for (const auto& e : vkb.context().profiler().events()) all_events.add(e);
     const Timing tc = time_workload(cpub, w, runs, nullptr);
+    double err = 0, mag = 0;  // the backends agree?
+    for (std::size_t i = 0; i < tc.result.size() && i < tv.result.size(); ++i) {
+      err = std::max(err, double(std::abs(tv.result[i] - tc.result[i])));
+      mag = std::max(mag, double(std::abs(tc.result[i])));
+    }
+    const double rel = mag > 0 ? err / mag : err;
     const bool compute = w.flops > 0;
     const double amount = compute ? w.flops * 1e-6 : w.bytes * 1e-6;  // per ms -> G/s
     const char* unit = compute ? "GFLOP/s" : "GB/s";
     if (json) {
       out.push_back({{"op", w.name}, {"what", w.what}, {"backend", "vulkan"}, {"device", vkb.context().device().name},
-                     {"ms", tv.ms}, {"ms_wall", tv.ms_wall}, {"rate", amount / tv.ms}, {"unit", unit}});
+                     {"ms", tv.ms}, {"ms_wall", tv.ms_wall}, {"rate", amount / tv.ms}, {"unit", unit},
+                     {"max_rel_diff_vs_cpu", rel}});
       out.push_back({{"op", w.name}, {"what", w.what}, {"backend", "cpu"}, {"device", cpub.name()},
                      {"ms", tc.ms}, {"rate", amount / tc.ms}, {"unit", unit}});
     } else {
-      std::cout << format("%-22s %10.3f %10.3f %10.1f %10.3f %10.1f %8.3f  %s (%s)\n", w.name.c_str(), tv.ms,
-                          tv.ms_wall, amount / tv.ms, tc.ms, amount / tc.ms, tc.ms / tv.ms, w.what.c_str(), unit);
+      std::cout << format("%-22s %10.3f %10.3f %10.1f %10.3f %10.1f %8.3f %8.1e  %s (%s)\n", w.name.c_str(), tv.ms,
+                          tv.ms_wall, amount / tv.ms, tc.ms, amount / tc.ms, tc.ms / tv.ms, rel, w.what.c_str(), unit);
     }
   }
   if (json) std::cout << out.dump(2) << "\n";
-  else std::cout << "\nvk/cpu = CPU time / Vulkan time (above 1: Vulkan faster)\n";
+  else
+    std::cout << "\nvk/cpu = CPU time / Vulkan time (above 1: Vulkan faster); rel diff = max |vk - cpu| / max |cpu|\n"
+                 "of the op's result (the backward rows: a gradient)\n";
   if (auto path = parser.value("profile")) {
     all_events.write_chrome_trace(*path);
     (json ? std::cerr : std::cout) << "\n" << all_events.format_table() << "trace written to " << *path << "\n";
