@@ -76,6 +76,36 @@ TEST_P(VulkanVsCpu, ForwardAndBackwardAgree) {
 INSTANTIATE_TEST_SUITE_P(Ops, VulkanVsCpu, ::testing::ValuesIn(op_cases()),
                          [](const ::testing::TestParamInfo<OpCase>& p) { return p.param.name; });
 
+TEST(VulkanOps, DiscreteGpuMemoryPathAgrees) {
+  // Device-local buffers with staging copies (the discrete-GPU path): uploads, downloads and
+  // fills go through recorded copies, kernels are unchanged.
+  vk::ContextOptions o;
+  o.force_staging = true;
+  vk::VulkanBackend staging(o);
+  cpu::CpuBackend cpu_be(1);
+  int checked = 0;
+  for (const OpCase& oc : op_cases()) {
+    if (oc.name != "attention_logits_d4" && oc.name != "layer_norm" && oc.name != "conv2d_pad1" &&
+        oc.name != "scatter_max" && oc.name != "slice_rows_odd_offset")
+      continue;
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    std::vector<std::vector<float>> inputs;
+    for (const Shape& sh : oc.inputs) {
+      inputs.emplace_back(static_cast<std::size_t>(numel_of(sh)));
+      for (float& x : inputs.back()) x = u(rng);
+    }
+    const RunResult ref = run_case(cpu_be, oc, inputs, 11);
+    const RunResult got = run_case(staging, oc, inputs, 11);
+    for (std::size_t j = 0; j < ref.outputs.size(); ++j)
+      expect_close(got.outputs[j], ref.outputs[j], oc.vulkan_tol, oc.name + " output");
+    for (std::size_t i = 0; i < ref.grads.size(); ++i)
+      expect_close(got.grads[i], ref.grads[i], oc.vulkan_tol, oc.name + " gradient");
+    ++checked;
+  }
+  EXPECT_EQ(checked, 5);
+}
+
 TEST(VulkanOps, OneSubmitPerForward) {
   // A chain of ops records into one command buffer: nothing is submitted until a download.
   vk::VulkanBackend& be = shared_vulkan();
