@@ -41,10 +41,13 @@ Pose camera_pose(const Eigen::Vector3d& centre, double yaw, double pitch) {
 namespace {
 
 bool blocked(const IntersectionScene& scene, const Eigen::Vector2d& xy, double height) {
+  const Eigen::Vector3f c(float(xy.x()), float(xy.y()), float(height));
   for (const auto& b : scene.static_boxes) {
     if (b.base_z + b.size.z() < height - 1.0f) continue;  // low objects are fine below the camera
-    if (b.contains(Eigen::Vector3f(float(xy.x()), float(xy.y()), float(height)), 2.5f)) return true;
+    if (b.contains(c, 2.5f)) return true;
   }
+  for (const auto& b : scene.overhead_boxes)
+    if (b.contains(c, 1.5f)) return true;
   return false;
 }
 

@@ -224,7 +224,7 @@ IntersectionScene build_intersection_scene(const WorldStyle& style, std::uint64_
                                  std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
 
   Footprints footprints;
-  BuildContext ctx{style, rng, scene.static_world, footprints};
+  BuildContext ctx{style, rng, scene.static_world, footprints, scene.overhead_boxes};
   build_roads(ctx, scene, sectors);
   build_buildings(ctx, scene, sectors);
   build_street_furniture(ctx, scene, sectors);

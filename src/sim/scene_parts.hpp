@@ -49,6 +49,7 @@ struct BuildContext {
   Rng& rng;
   TriangleMesh& mesh;
   Footprints& footprints;
+  std::vector<ObjectBox>& overhead;  // structures over the road (signal mast arms)
   std::uint32_t next_object = 1;
   std::uint32_t new_object() { return next_object++; }
 };

@@ -44,6 +44,7 @@ void add_traffic_light(BuildContext& ctx, const RoadArm& arm, float s, float z) 
   const float reach = arm.half_width - 0.5f * arm.median - 1.0f;
   const Vector2f in = -arm.normal;
   ctx.mesh.add_box(base + 0.5f * reach * in, z + h, {reach, 0.12f, 0.15f}, yaw_of(in), metal);
+  ctx.overhead.push_back({base + 0.5f * reach * in, {reach + 0.4f, 0.8f, 1.6f}, yaw_of(in), z + h - 1.25f, id});
   const int heads = std::max(1, arm.lanes_in);
   for (int k = 0; k < heads; ++k) {
     const float lateral = 0.5f * arm.median + (k + 0.5f) * arm.lane_width;

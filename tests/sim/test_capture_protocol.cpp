@@ -88,11 +88,15 @@ TEST(CaptureProtocol, CamerasStayOutOfBuildings) {
   for (const auto& style : world_styles()) {
     const IntersectionScene scene = build_intersection_scene(style, 3);
     const auto views = capture_views(CaptureProtocol{}.train, Split::train, &scene);
-    for (const auto& v : views)
+    for (const auto& v : views) {
       for (const auto& b : scene.static_boxes) {
         if (b.base_z + b.size.z() < v.height) continue;
         EXPECT_FALSE(b.contains(v.position.cast<float>(), 0.5f)) << style.name << " camera " << v.index;
       }
+      for (const auto& b : scene.overhead_boxes)
+        EXPECT_FALSE(b.contains(v.position.cast<float>(), 0.5f)) << style.name << " camera " << v.index;
+    }
+    if (style.traffic_lights) EXPECT_FALSE(scene.overhead_boxes.empty()) << style.name;
   }
 }
 

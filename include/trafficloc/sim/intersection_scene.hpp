@@ -53,6 +53,9 @@ struct IntersectionScene {
 
   // Footprints of static objects (buildings, poles, trees) that moving objects must avoid.
   std::vector<ObjectBox> static_boxes;
+  // Structures above the road that traffic passes under but cameras must not sit in
+  // (traffic signal mast arms with their signal heads).
+  std::vector<ObjectBox> overhead_boxes;
 };
 
 // Builds the intersection. Same style and seed, same scene.
