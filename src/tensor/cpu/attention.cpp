@@ -19,6 +19,7 @@ using Strided = Eigen::Map<RowMat<T>, 0, Eigen::OuterStride<>>;
 void CpuKernels::attention_forward(const Tensor& q, const Tensor& k, const Tensor& v,
                                    const Tensor& o, const Tensor& lse, int64_t B, int64_t Lq,
                                    int64_t Lk, int64_t H, int64_t D, float scale) {
+  const int nt = threads_of(q);
   real_dispatch(q, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pq = ptr<T>(q);
@@ -27,7 +28,7 @@ void CpuKernels::attention_forward(const Tensor& q, const Tensor& k, const Tenso
     T* po = ptr<T>(o);
     T* pl = ptr<T>(lse);
     const int64_t C = H * D;
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for num_threads(nt) schedule(dynamic)
     for (int64_t bh = 0; bh < B * H; ++bh) {
       const int64_t b = bh / H, h = bh % H;
       CStrided<T> Q(pq + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
@@ -54,6 +55,7 @@ bool CpuKernels::attention_backward(const Tensor& q, const Tensor& k, const Tens
                                     const Tensor& gq, const Tensor& gk, const Tensor& gv,
                                     int64_t B, int64_t Lq, int64_t Lk, int64_t H, int64_t D,
                                     float scale) {
+  const int nt = threads_of(q);
   int64_t nl = 0;
   for (int p : head_to_logit) nl += p >= 0;
   real_dispatch(q, [&](auto tag_) {
@@ -69,7 +71,7 @@ bool CpuKernels::attention_backward(const Tensor& q, const Tensor& k, const Tens
     T* pgq = ptr<T>(gq);
     T* pgk = ptr<T>(gk);
     T* pgv = ptr<T>(gv);
-#pragma omp parallel for schedule(dynamic)
+#pragma omp parallel for num_threads(nt) schedule(dynamic)
     for (int64_t bh = 0; bh < B * H; ++bh) {
       const int64_t b = bh / H, h = bh % H;
       CStrided<T> Q(pq + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
@@ -102,11 +104,12 @@ bool CpuKernels::attention_backward(const Tensor& q, const Tensor& k, const Tens
 
 void CpuKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t H, int64_t Lq,
                                  int64_t Lk, float scale) {
+  const int nt = threads_of(s);
   real_dispatch(s, [&](auto tag_) {
     using T = decltype(tag_);
     T* ps = ptr<T>(s);
     const T* pl = ptr<T>(lse);
-#pragma omp parallel for if (H * Lq * Lk > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (H * Lq * Lk > (1 << 15))
     for (int64_t r = 0; r < H * Lq; ++r) {
       T* row = ps + r * Lk;
       for (int64_t j = 0; j < Lk; ++j) row[j] = std::exp(T(scale) * row[j] - pl[r]);
@@ -117,6 +120,7 @@ void CpuKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t H, 
 void CpuKernels::attention_dscores(const Tensor& p, const Tensor& dp, const Tensor& o,
                                    const Tensor& go, int64_t H, int64_t Lq, int64_t Lk, int64_t D,
                                    float scale) {
+  const int nt = threads_of(p);
   real_dispatch(p, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pp = ptr<T>(p);
@@ -124,7 +128,7 @@ void CpuKernels::attention_dscores(const Tensor& p, const Tensor& dp, const Tens
     const T* po = ptr<T>(o);
     const T* pg = ptr<T>(go);
     const int64_t C = H * D;
-#pragma omp parallel for if (H * Lq * Lk > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (H * Lq * Lk > (1 << 15))
     for (int64_t r = 0; r < H * Lq; ++r) {
       const int64_t h = r / Lq, i = r % Lq;
       T dot = 0;

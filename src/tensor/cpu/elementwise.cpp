@@ -1,9 +1,11 @@
 // CPU kernels: fill, copies, unary and binary elementwise ops, Adam.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
 #include "cpu_kernels.hpp"
 #include "host_ptr.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
 
 namespace trafficloc::tensor::cpu {
 
@@ -75,19 +77,21 @@ void CpuKernels::copy2d(const Tensor& src, int64_t src_ld, const Tensor& dst, in
 }
 
 void CpuKernels::unary(UnaryOp op, float alpha, const Tensor& x, const Tensor& y) {
+  const int nt = threads_of(x);
   const int64_t n = x.numel();
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     T* py = ptr<T>(y);
     const T a = static_cast<T>(alpha);
-#pragma omp parallel for if (n > kParallelMin)
+#pragma omp parallel for num_threads(nt) if (n > kParallelMin)
     for (int64_t i = 0; i < n; ++i) py[i] = unary_forward<T>(op, a, px[i]);
   });
 }
 
 void CpuKernels::unary_backward(UnaryOp op, float alpha, const Tensor& x, const Tensor& gy,
                                 const Tensor& gx) {
+  const int nt = threads_of(x);
   const int64_t n = x.numel();
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
@@ -95,19 +99,20 @@ void CpuKernels::unary_backward(UnaryOp op, float alpha, const Tensor& x, const 
     const T* pg = ptr<T>(gy);
     T* po = ptr<T>(gx);
     const T a = static_cast<T>(alpha);
-#pragma omp parallel for if (n > kParallelMin)
+#pragma omp parallel for num_threads(nt) if (n > kParallelMin)
     for (int64_t i = 0; i < n; ++i) po[i] = pg[i] * unary_derivative<T>(op, a, px[i]);
   });
 }
 
 void CpuKernels::binary(BinaryOp op, const Tensor& a, const Tensor& b, const Tensor& y) {
+  const int nt = threads_of(a);
   const int64_t n = a.numel(), nb = b.numel();
   real_dispatch(a, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pa = ptr<T>(a);
     const T* pb = ptr<T>(b);
     T* py = ptr<T>(y);
-#pragma omp parallel for if (n > kParallelMin)
+#pragma omp parallel for num_threads(nt) if (n > kParallelMin)
     for (int64_t i = 0; i < n; ++i) {
       const T bv = pb[nb == n ? i : i % nb];
       py[i] = op == BinaryOp::Add ? pa[i] + bv : (op == BinaryOp::Sub ? pa[i] - bv : pa[i] * bv);
@@ -117,6 +122,7 @@ void CpuKernels::binary(BinaryOp op, const Tensor& a, const Tensor& b, const Ten
 
 void CpuKernels::adam(const Tensor& param, const Tensor& grad, const Tensor& m, const Tensor& v,
                       const AdamStep& s) {
+  const int nt = threads_of(param);
   const int64_t n = param.numel();
   real_dispatch(param, [&](auto tag_) {
     using T = decltype(tag_);
@@ -124,7 +130,7 @@ void CpuKernels::adam(const Tensor& param, const Tensor& grad, const Tensor& m, 
     const T* g = ptr<T>(grad);
     T* pm = ptr<T>(m);
     T* pv = ptr<T>(v);
-#pragma omp parallel for if (n > kParallelMin)
+#pragma omp parallel for num_threads(nt) if (n > kParallelMin)
     for (int64_t i = 0; i < n; ++i) {
       T gi = g[i];
       if (!s.decoupled && s.weight_decay != 0.f) gi += T(s.weight_decay) * p[i];
@@ -137,6 +143,12 @@ void CpuKernels::adam(const Tensor& param, const Tensor& grad, const Tensor& m, 
       p[i] -= T(s.lr) * update;
     }
   });
+}
+
+int threads_of(const Tensor& t) {
+  auto* be = dynamic_cast<const trafficloc::cpu::CpuBackend*>(&t.backend());
+  TL_CHECK(be != nullptr, "cpu kernels: tensor is not on the CPU backend");
+  return std::max(1, be->threads());
 }
 
 detail::Kernels& cpu_kernels_instance() {

@@ -13,6 +13,9 @@ T* ptr(const Tensor& t) {
   return reinterpret_cast<T*>(static_cast<char*>(base)) + t.offset();
 }
 
+// Threads of the CPU backend the tensor lives on (its --threads setting).
+int threads_of(const Tensor& t);
+
 // Calls f(T{}) with T = double for f64 tensors and T = float otherwise.
 template <class F>
 void real_dispatch(const Tensor& t, F&& f) {

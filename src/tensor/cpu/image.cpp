@@ -20,12 +20,13 @@ inline void upsample_source(int64_t o, int64_t n, int64_t& i0, int64_t& i1, doub
 }  // namespace
 
 void CpuKernels::im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     T* pc = ptr<T>(cols);
     const int64_t K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
-#pragma omp parallel for collapse(2)
+#pragma omp parallel for num_threads(nt) collapse(2)
     for (int64_t n = 0; n < g.N; ++n)
       for (int64_t kk = 0; kk < K; ++kk) {
         const int64_t c = kk / (g.kh * g.kw), i = (kk / g.kw) % g.kh, j = kk % g.kw;
@@ -43,12 +44,13 @@ void CpuKernels::im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) 
 }
 
 void CpuKernels::col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) {
+  const int nt = threads_of(cols);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pc = ptr<T>(cols);
     T* px = ptr<T>(x);
     const int64_t K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
-#pragma omp parallel for collapse(2)
+#pragma omp parallel for num_threads(nt) collapse(2)
     for (int64_t n = 0; n < g.N; ++n)
       for (int64_t c = 0; c < g.C; ++c)
         for (int64_t y = 0; y < g.H; ++y)
@@ -74,13 +76,14 @@ void CpuKernels::col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) 
 
 void CpuKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& b,
                                 const Tensor& y, const ConvGeom& g) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     const T* pw = ptr<T>(w);
     const T* pb = ptr<T>(b);
     T* py = ptr<T>(y);
-#pragma omp parallel for collapse(2)
+#pragma omp parallel for num_threads(nt) collapse(2)
     for (int64_t n = 0; n < g.N; ++n)
       for (int64_t c = 0; c < g.C; ++c) {
         const T* img = px + (n * g.C + c) * g.H * g.W;
@@ -117,6 +120,7 @@ void CpuKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& 
 
 void CpuKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy,
                                          const Tensor& gx, const Tensor& gw, const ConvGeom& g) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
@@ -124,7 +128,7 @@ void CpuKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const
     const T* pg = ptr<T>(gy);
     T* pdx = ptr<T>(gx);
     T* pdw = ptr<T>(gw);
-#pragma omp parallel for collapse(2)
+#pragma omp parallel for num_threads(nt) collapse(2)
     for (int64_t n = 0; n < g.N; ++n)
       for (int64_t c = 0; c < g.C; ++c) {
         const T* wc = pw + c * g.kh * g.kw;
@@ -149,7 +153,7 @@ void CpuKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const
             dimg[y * g.W + xx] = acc;
           }
       }
-#pragma omp parallel for
+#pragma omp parallel for num_threads(nt)
     for (int64_t c = 0; c < g.C; ++c)
       for (int64_t i = 0; i < g.kh; ++i)
         for (int64_t j = 0; j < g.kw; ++j) {
@@ -174,13 +178,14 @@ void CpuKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const
 
 void CpuKernels::max_pool2x2(const Tensor& x, const Tensor& y, const Tensor& idx, int64_t P,
                              int64_t H, int64_t W) {
+  const int nt = threads_of(x);
   const int64_t Ho = H / 2, Wo = W / 2;
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     T* py = ptr<T>(y);
     int32_t* pi = ptr<int32_t>(idx);
-#pragma omp parallel for if (P * H * W > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (P * H * W > (1 << 15))
     for (int64_t p = 0; p < P; ++p)
       for (int64_t oy = 0; oy < Ho; ++oy)
         for (int64_t ox = 0; ox < Wo; ++ox) {
@@ -198,13 +203,14 @@ void CpuKernels::max_pool2x2(const Tensor& x, const Tensor& y, const Tensor& idx
 
 void CpuKernels::max_pool2x2_backward(const Tensor& gy, const Tensor& idx, const Tensor& gx,
                                       int64_t P, int64_t H, int64_t W) {
+  const int nt = threads_of(gy);
   const int64_t Ho = H / 2, Wo = W / 2;
   real_dispatch(gy, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pg = ptr<T>(gy);
     const int32_t* pi = ptr<int32_t>(idx);
     T* px = ptr<T>(gx);
-#pragma omp parallel for if (P * H * W > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (P * H * W > (1 << 15))
     for (int64_t p = 0; p < P; ++p)
       for (int64_t y = 0; y < H; ++y)
         for (int64_t xx = 0; xx < W; ++xx) {
@@ -220,12 +226,13 @@ void CpuKernels::max_pool2x2_backward(const Tensor& gy, const Tensor& idx, const
 }
 
 void CpuKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W) {
+  const int nt = threads_of(x);
   const int64_t Ho = 2 * H, Wo = 2 * W;
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     T* py = ptr<T>(y);
-#pragma omp parallel for if (P * Ho * Wo > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (P * Ho * Wo > (1 << 15))
     for (int64_t p = 0; p < P; ++p)
       for (int64_t oy = 0; oy < Ho; ++oy) {
         int64_t y0, y1;
@@ -246,12 +253,13 @@ void CpuKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t
 
 void CpuKernels::upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t P, int64_t H,
                                      int64_t W) {
+  const int nt = threads_of(gy);
   const int64_t Ho = 2 * H, Wo = 2 * W;
   real_dispatch(gy, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pg = ptr<T>(gy);
     T* px = ptr<T>(gx);
-#pragma omp parallel for if (P * Ho * Wo > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (P * Ho * Wo > (1 << 15))
     for (int64_t p = 0; p < P; ++p)
       for (int64_t y = 0; y < H; ++y)
         for (int64_t xx = 0; xx < W; ++xx) {

@@ -9,12 +9,13 @@ namespace trafficloc::tensor::cpu {
 
 void CpuKernels::gather_rows(const Tensor& x, const Tensor& index, const Tensor& y, int64_t M,
                              int64_t C) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     const int32_t* pi = ptr<int32_t>(index);
     T* py = ptr<T>(y);
-#pragma omp parallel for if (M * C > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (M * C > (1 << 15))
     for (int64_t m = 0; m < M; ++m)
       for (int64_t c = 0; c < C; ++c) py[m * C + c] = px[int64_t(pi[m]) * C + c];
   });
@@ -23,13 +24,14 @@ void CpuKernels::gather_rows(const Tensor& x, const Tensor& index, const Tensor&
 void CpuKernels::gather_rows_backward(const Tensor& gy, const Tensor& offsets,
                                       const Tensor& positions, const Tensor& gx, int64_t R,
                                       int64_t C) {
+  const int nt = threads_of(gy);
   real_dispatch(gy, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pg = ptr<T>(gy);
     const int32_t* po = ptr<int32_t>(offsets);
     const int32_t* pp = ptr<int32_t>(positions);
     T* px = ptr<T>(gx);
-#pragma omp parallel for if (R * C > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (R * C > (1 << 15))
     for (int64_t r = 0; r < R; ++r)
       for (int64_t c = 0; c < C; ++c) {
         T acc = 0;
@@ -42,6 +44,7 @@ void CpuKernels::gather_rows_backward(const Tensor& gy, const Tensor& offsets,
 void CpuKernels::scatter_rows(bool max, const Tensor& x, const Tensor& offsets,
                               const Tensor& members, const Tensor& y, const Tensor& argmax,
                               int64_t G, int64_t C) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
@@ -49,7 +52,7 @@ void CpuKernels::scatter_rows(bool max, const Tensor& x, const Tensor& offsets,
     const int32_t* pm = ptr<int32_t>(members);
     T* py = ptr<T>(y);
     int32_t* pa = ptr<int32_t>(argmax);
-#pragma omp parallel for if (G * C > (1 << 12))
+#pragma omp parallel for num_threads(nt) if (G * C > (1 << 12))
     for (int64_t g = 0; g < G; ++g)
       for (int64_t c = 0; c < C; ++c) {
         const int32_t b = po[g], e = po[g + 1];
@@ -74,6 +77,7 @@ void CpuKernels::scatter_rows(bool max, const Tensor& x, const Tensor& offsets,
 void CpuKernels::scatter_rows_backward(bool max, const Tensor& gy, const Tensor& group_of_row,
                                        const Tensor& offsets, const Tensor& argmax,
                                        const Tensor& gx, int64_t R, int64_t C) {
+  const int nt = threads_of(gy);
   real_dispatch(gy, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pg = ptr<T>(gy);
@@ -81,7 +85,7 @@ void CpuKernels::scatter_rows_backward(bool max, const Tensor& gy, const Tensor&
     const int32_t* po = ptr<int32_t>(offsets);
     const int32_t* pa = ptr<int32_t>(argmax);
     T* px = ptr<T>(gx);
-#pragma omp parallel for if (R * C > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (R * C > (1 << 15))
     for (int64_t r = 0; r < R; ++r)
       for (int64_t c = 0; c < C; ++c) {
         const int64_t g = pr[r];
@@ -98,12 +102,13 @@ void CpuKernels::scatter_rows_backward(bool max, const Tensor& gy, const Tensor&
 void CpuKernels::window_soft_argmax(const Tensor& s, const Tensor& y, const Tensor& centre,
                                     int64_t M, int64_t H, int64_t W, int64_t radius,
                                     float inv_temperature) {
+  const int nt = threads_of(s);
   real_dispatch(s, [&](auto tag_) {
     using T = decltype(tag_);
     const T* ps = ptr<T>(s);
     T* py = ptr<T>(y);
     int32_t* pc = ptr<int32_t>(centre);
-#pragma omp parallel for if (M * H * W > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (M * H * W > (1 << 15))
     for (int64_t m = 0; m < M; ++m) {
       const T* map = ps + m * H * W;
       int64_t at = 0;
@@ -132,6 +137,7 @@ void CpuKernels::window_soft_argmax_backward(const Tensor& s, const Tensor& cent
                                              const Tensor& y, const Tensor& gy, const Tensor& gs,
                                              int64_t M, int64_t H, int64_t W, int64_t radius,
                                              float inv_temperature) {
+  const int nt = threads_of(s);
   real_dispatch(s, [&](auto tag_) {
     using T = decltype(tag_);
     const T* ps = ptr<T>(s);
@@ -139,7 +145,7 @@ void CpuKernels::window_soft_argmax_backward(const Tensor& s, const Tensor& cent
     const T* py = ptr<T>(y);
     const T* pg = ptr<T>(gy);
     T* pd = ptr<T>(gs);
-#pragma omp parallel for if (M * H * W > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (M * H * W > (1 << 15))
     for (int64_t m = 0; m < M; ++m) {
       const T* map = ps + m * H * W;
       T* dmap = pd + m * H * W;

@@ -9,12 +9,13 @@ namespace trafficloc::tensor::cpu {
 
 void CpuKernels::reduce(ReduceOp op, const Tensor& x, int64_t outer, int64_t n, int64_t inner,
                         const Tensor& y, const Tensor& argmax) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     T* py = ptr<T>(y);
     int32_t* pi = ptr<int32_t>(argmax);
-#pragma omp parallel for if (outer * inner > 256)
+#pragma omp parallel for num_threads(nt) if (outer * inner > 256)
     for (int64_t oi = 0; oi < outer * inner; ++oi) {
       const int64_t o = oi / inner, i = oi % inner;
       const T* row = px + o * n * inner + i;
@@ -36,13 +37,14 @@ void CpuKernels::reduce(ReduceOp op, const Tensor& x, int64_t outer, int64_t n, 
 
 void CpuKernels::reduce_backward(ReduceOp op, const Tensor& gy, const Tensor& argmax,
                                  int64_t outer, int64_t n, int64_t inner, const Tensor& gx) {
+  const int nt = threads_of(gy);
   real_dispatch(gy, [&](auto tag_) {
     using T = decltype(tag_);
     const T* pg = ptr<T>(gy);
     const int32_t* pi = ptr<int32_t>(argmax);
     T* px = ptr<T>(gx);
     const int64_t total = outer * n * inner;
-#pragma omp parallel for if (total > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (total > (1 << 15))
     for (int64_t e = 0; e < total; ++e) {
       const int64_t i = e % inner, k = (e / inner) % n, o = e / (inner * n);
       const int64_t oi = o * inner + i;
@@ -53,11 +55,12 @@ void CpuKernels::reduce_backward(ReduceOp op, const Tensor& gy, const Tensor& ar
 }
 
 void CpuKernels::softmax(bool log, const Tensor& x, const Tensor& y, int64_t rows, int64_t cols) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     T* py = ptr<T>(y);
-#pragma omp parallel for if (rows * cols > (1 << 14))
+#pragma omp parallel for num_threads(nt) if (rows * cols > (1 << 14))
     for (int64_t r = 0; r < rows; ++r) {
       const T* xr = px + r * cols;
       T* yr = py + r * cols;
@@ -77,12 +80,13 @@ void CpuKernels::softmax(bool log, const Tensor& x, const Tensor& y, int64_t row
 
 void CpuKernels::softmax_backward(bool log, const Tensor& y, const Tensor& gy, const Tensor& gx,
                                   int64_t rows, int64_t cols) {
+  const int nt = threads_of(y);
   real_dispatch(y, [&](auto tag_) {
     using T = decltype(tag_);
     const T* py = ptr<T>(y);
     const T* pg = ptr<T>(gy);
     T* px = ptr<T>(gx);
-#pragma omp parallel for if (rows * cols > (1 << 14))
+#pragma omp parallel for num_threads(nt) if (rows * cols > (1 << 14))
     for (int64_t r = 0; r < rows; ++r) {
       const T* yr = py + r * cols;
       const T* gr = pg + r * cols;
@@ -102,6 +106,7 @@ void CpuKernels::softmax_backward(bool log, const Tensor& y, const Tensor& gy, c
 void CpuKernels::layer_norm(const Tensor& x, const Tensor& gamma, const Tensor& beta, float eps,
                             const Tensor& y, const Tensor& mean, const Tensor& rstd, int64_t rows,
                             int64_t cols) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
@@ -110,7 +115,7 @@ void CpuKernels::layer_norm(const Tensor& x, const Tensor& gamma, const Tensor& 
     T* py = ptr<T>(y);
     T* pm = ptr<T>(mean);
     T* pr = ptr<T>(rstd);
-#pragma omp parallel for if (rows * cols > (1 << 14))
+#pragma omp parallel for num_threads(nt) if (rows * cols > (1 << 14))
     for (int64_t r = 0; r < rows; ++r) {
       const T* xr = px + r * cols;
       T mu = 0;
@@ -131,6 +136,7 @@ void CpuKernels::layer_norm_backward(const Tensor& x, const Tensor& gamma, const
                                      const Tensor& rstd, const Tensor& gy, const Tensor& gx,
                                      const Tensor& ggamma, const Tensor& gbeta, int64_t rows,
                                      int64_t cols) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
@@ -141,7 +147,7 @@ void CpuKernels::layer_norm_backward(const Tensor& x, const Tensor& gamma, const
     T* pdx = ptr<T>(gx);
     T* pdg = ptr<T>(ggamma);
     T* pdb = ptr<T>(gbeta);
-#pragma omp parallel for if (rows * cols > (1 << 14))
+#pragma omp parallel for num_threads(nt) if (rows * cols > (1 << 14))
     for (int64_t r = 0; r < rows; ++r) {
       const T* xr = px + r * cols;
       const T* gr = pg + r * cols;
@@ -159,7 +165,7 @@ void CpuKernels::layer_norm_backward(const Tensor& x, const Tensor& gamma, const
         pdx[r * cols + c] = pr[r] * (gr[c] * pgm[c] - a - xh * b);
       }
     }
-#pragma omp parallel for if (rows * cols > (1 << 14))
+#pragma omp parallel for num_threads(nt) if (rows * cols > (1 << 14))
     for (int64_t c = 0; c < cols; ++c) {
       T sg = 0, sb = 0;
       for (int64_t r = 0; r < rows; ++r) {
@@ -175,12 +181,13 @@ void CpuKernels::layer_norm_backward(const Tensor& x, const Tensor& gamma, const
 
 void CpuKernels::l2_normalize(const Tensor& x, const Tensor& y, const Tensor& norm, int64_t outer,
                               int64_t n, int64_t inner, float eps) {
+  const int nt = threads_of(x);
   real_dispatch(x, [&](auto tag_) {
     using T = decltype(tag_);
     const T* px = ptr<T>(x);
     T* py = ptr<T>(y);
     T* pn = ptr<T>(norm);
-#pragma omp parallel for if (outer * n * inner > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (outer * n * inner > (1 << 15))
     for (int64_t oi = 0; oi < outer * inner; ++oi) {
       const int64_t o = oi / inner, i = oi % inner;
       const int64_t base = o * n * inner + i;
@@ -196,13 +203,14 @@ void CpuKernels::l2_normalize(const Tensor& x, const Tensor& y, const Tensor& no
 void CpuKernels::l2_normalize_backward(const Tensor& y, const Tensor& norm, const Tensor& gy,
                                        const Tensor& gx, int64_t outer, int64_t n,
                                        int64_t inner) {
+  const int nt = threads_of(y);
   real_dispatch(y, [&](auto tag_) {
     using T = decltype(tag_);
     const T* py = ptr<T>(y);
     const T* pn = ptr<T>(norm);
     const T* pg = ptr<T>(gy);
     T* px = ptr<T>(gx);
-#pragma omp parallel for if (outer * n * inner > (1 << 15))
+#pragma omp parallel for num_threads(nt) if (outer * n * inner > (1 << 15))
     for (int64_t oi = 0; oi < outer * inner; ++oi) {
       const int64_t o = oi / inner, i = oi % inner;
       const int64_t base = o * n * inner + i;
