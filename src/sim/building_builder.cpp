@@ -136,8 +136,9 @@ void add_flat_roof(BuildContext& ctx, const Footprint& f, float top, const Build
   }
 }
 
-void add_gable_roof(BuildContext& ctx, const Footprint& f, float eave, float pitch,
-                    const BuildingLook& look, std::uint32_t id) {
+// Returns the highest point of the roof.
+float add_gable_roof(BuildContext& ctx, const Footprint& f, float eave, float pitch,
+                     const BuildingLook& look, std::uint32_t id) {
   // Ridge along the longer axis.
   Footprint r = f;
   if (f.hy > f.hx) r.ax = f.ay, r.ay = -f.ax, r.hx = f.hy, r.hy = f.hx;
@@ -158,9 +159,11 @@ void add_gable_roof(BuildContext& ctx, const Footprint& f, float eave, float pit
     ctx.mesh.add_box(c, eave, {0.7f, 0.7f, rise + 1.0f}, yaw_of(r.ax),
                      surface(Material::brick, {0.35f, 0.15f, 0.1f}, id));
   }
+  return eave + rise + 1.0f;
 }
 
-void add_building(BuildContext& ctx, const Footprint& f, float height, std::uint32_t id) {
+// Returns the height of the building's highest point.
+float add_building(BuildContext& ctx, const Footprint& f, float height, std::uint32_t id) {
   const WorldStyle& st = ctx.style;
   Rng& rng = ctx.rng;
   BuildingLook look;
@@ -198,21 +201,20 @@ void add_building(BuildContext& ctx, const Footprint& f, float height, std::uint
         add_windows(ctx, f, 0, height, look, shop, id);
       }
       add_flat_roof(ctx, f, height, look, id);
-      break;
+      return height + 4.f;  // parapet, rooftop units and tanks
     }
     case BuildingKind::house: {
       const float eave = height < 5.f ? 2.9f : 5.7f;
       add_walls(ctx.mesh, f, 0, eave, wall);
       add_windows(ctx, f, 0, eave, look, false, id);
-      add_gable_roof(ctx, f, eave, float(rng.uniform(25, 40) * M_PI / 180), look, id);
-      break;
+      return add_gable_roof(ctx, f, eave, float(rng.uniform(25, 40) * M_PI / 180), look, id);
     }
     case BuildingKind::farm: {
       if (rng.chance(0.25)) {  // silo
         const float r = float(rng.uniform(2, 3));
         ctx.mesh.add_prism(f.centre, 0, height + 6.f, r, 12,
                            surface(Material::metal, {0.55f, 0.55f, 0.52f}, id));
-        break;
+        return height + 6.f;
       }
       const float eave = std::max(3.f, height - 2.f);
       add_walls(ctx.mesh, f, 0, eave, wall);
@@ -223,10 +225,10 @@ void add_building(BuildContext& ctx, const Footprint& f, float height, std::uint
       look.window_spacing = 4.f;
       look.window_height = 1.0f;
       add_windows(ctx, f, 0, std::min(eave, 2.9f), look, false, id);
-      add_gable_roof(ctx, f, eave, float(rng.uniform(25, 35) * M_PI / 180), look, id);
-      break;
+      return add_gable_roof(ctx, f, eave, float(rng.uniform(25, 35) * M_PI / 180), look, id);
     }
   }
+  return height;
 }
 
 // A fence or hedge along a parcel's front, with a gap for the entrance.
@@ -308,9 +310,8 @@ void build_buildings(BuildContext& ctx, const IntersectionScene& scene, const st
         float h = float(ctx.rng.uniform(st.building_height_min, st.building_height_max));
         // Taller buildings towards the corner in towns (closer to the centre).
         if (st.buildings == BuildingKind::tower && (f.centre.norm() < 45.f) && ctx.rng.chance(0.5)) h *= 1.2f;
-        box.size.z() = h;
+        box.size.z() = add_building(ctx, f, h, id);
         ctx.footprints.add(box);
-        add_building(ctx, f, h, id);
         if (parcels && ctx.rng.chance(st.fence_prob)) {
           const Vector2f a = base + s0 * L.u + (L.front + 0.4f) * L.n;
           const Vector2f b = base + (s0 + width) * L.u + (L.front + 0.4f) * L.n;
