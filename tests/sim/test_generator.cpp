@@ -103,6 +103,22 @@ TEST_F(Generator, OnlySelectedIntersectionsAndUnknownNames) {
   EXPECT_THROW(generate_dataset((base_ / "d").string(), tiny_settings(), unknown), Error);
 }
 
+TEST_F(Generator, ResumeRedoesAnInterruptedIntersection) {
+  // An interrupted run leaves a folder without intersection.json (written last).
+  fs::copy(base_ / "a", base_ / "e", fs::copy_options::recursive);
+  fs::remove(base_ / "e" / "downtown_01" / "intersection.json");
+  fs::remove(base_ / "e" / "downtown_01" / "images" / "test_0005.png");
+  std::ofstream(base_ / "e" / "downtown_01" / "images" / "test_0006.png") << "truncated";
+  GenerateOptions resume;
+  resume.resume = true;
+  const auto r = generate_dataset((base_ / "e").string(), tiny_settings(), resume);
+  EXPECT_EQ(r.skipped, 1);
+  EXPECT_EQ(r.generated, 1);
+  const auto fa = files_under(base_ / "a"), fe = files_under(base_ / "e");
+  ASSERT_EQ(fa, fe);
+  for (const auto& f : fa) EXPECT_EQ(bytes(base_ / "a" / f), bytes(base_ / "e" / f)) << f;
+}
+
 TEST_F(Generator, RefusesToOverwriteUnlessAsked) {
   EXPECT_THROW(generate_dataset((base_ / "b").string(), tiny_settings()), Error);
   GeneratorSettings other = tiny_settings();
