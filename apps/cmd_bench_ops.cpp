@@ -223,9 +223,11 @@ int run_bench_ops(const Args& args) {
               << format("%-22s %10s %10s %10s %10s %10s %8s %8s  %s\n", "op", "vk ms", "vk wall", "vk rate", "cpu ms",
                         "cpu rate", "vk/cpu", "rel diff", "what");
   for (const Workload& w : all) {
+    // CPU first: the Vulkan driver may compile and cache shaders on background threads after
+    // a kernel's first use, which would disturb CPU timings taken right after it.
+    const Timing tc = time_workload(cpub, w, runs, nullptr);
     const Timing tv = time_workload(vkb, w, runs, &vkb.context());
     for (const auto& e : vkb.context().profiler().events()) all_events.add(e);
-    const Timing tc = time_workload(cpub, w, runs, nullptr);
     double err = 0, mag = 0;  // the backends agree?
     for (std::size_t i = 0; i < tc.result.size() && i < tv.result.size(); ++i) {
       err = std::max(err, double(std::abs(tv.result[i] - tc.result[i])));

@@ -14,6 +14,24 @@ template <class T>
 using CStrided = Eigen::Map<const RowMat<T>, 0, Eigen::OuterStride<>>;
 template <class T>
 using Strided = Eigen::Map<RowMat<T>, 0, Eigen::OuterStride<>>;
+// Eigen products inside our own parallel loop must not start threads of their own (with a
+// one-thread loop Eigen would, and its workers spin against the loop).
+class EigenSingleThread {
+ public:
+  EigenSingleThread() : previous_(Eigen::nbThreads()) { Eigen::setNbThreads(1); }
+  ~EigenSingleThread() { Eigen::setNbThreads(previous_); }
+
+ private:
+  int previous_;
+};
+
+// Per-thread scratch matrices: the score matrix is reused across calls instead of being
+// allocated (and page-faulted in) every time.
+template <class T>
+RowMat<T>& scratch(int which) {
+  thread_local RowMat<T> m[2];
+  return m[which];
+}
 }  // namespace
 
 void CpuKernels::attention_forward(const Tensor& q, const Tensor& k, const Tensor& v,
@@ -28,6 +46,7 @@ void CpuKernels::attention_forward(const Tensor& q, const Tensor& k, const Tenso
     T* po = ptr<T>(o);
     T* pl = ptr<T>(lse);
     const int64_t C = H * D;
+    EigenSingleThread single;
 #pragma omp parallel for num_threads(nt) schedule(dynamic)
     for (int64_t bh = 0; bh < B * H; ++bh) {
       const int64_t b = bh / H, h = bh % H;
@@ -35,7 +54,10 @@ void CpuKernels::attention_forward(const Tensor& q, const Tensor& k, const Tenso
       CStrided<T> K(pk + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
       CStrided<T> V(pv + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
       Strided<T> O(po + b * Lq * C + h * D, Lq, D, Eigen::OuterStride<>(C));
-      RowMat<T> S = (Q * K.transpose()) * T(scale);
+      RowMat<T>& S = scratch<T>(0);
+      S.resize(Lq, Lk);
+      S.noalias() = Q * K.transpose();
+      S *= T(scale);
       T* l = pl + (b * H + h) * Lq;
       for (int64_t i = 0; i < Lq; ++i) {
         const T mx = S.row(i).maxCoeff();
@@ -71,6 +93,7 @@ bool CpuKernels::attention_backward(const Tensor& q, const Tensor& k, const Tens
     T* pgq = ptr<T>(gq);
     T* pgk = ptr<T>(gk);
     T* pgv = ptr<T>(gv);
+    EigenSingleThread single;
 #pragma omp parallel for num_threads(nt) schedule(dynamic)
     for (int64_t bh = 0; bh < B * H; ++bh) {
       const int64_t b = bh / H, h = bh % H;
@@ -84,10 +107,14 @@ bool CpuKernels::attention_backward(const Tensor& q, const Tensor& k, const Tens
       Strided<T> dV(pgv + b * Lk * C + h * D, Lk, D, Eigen::OuterStride<>(C));
       const T* l = pl + (b * H + h) * Lq;
       // P = exp(scale q k^T - lse), recomputed
-      RowMat<T> P = Q * K.transpose();
+      RowMat<T>& P = scratch<T>(0);
+      P.resize(Lq, Lk);
+      P.noalias() = Q * K.transpose();
       for (int64_t i = 0; i < Lq; ++i) P.row(i) = ((P.row(i).array() * T(scale)) - l[i]).exp().matrix();
       dV.noalias() = P.transpose() * dO;
-      RowMat<T> dS = dO * V.transpose();
+      RowMat<T>& dS = scratch<T>(1);
+      dS.resize(Lq, Lk);
+      dS.noalias() = dO * V.transpose();
       const Eigen::Matrix<T, Eigen::Dynamic, 1> rowdot = (dO.array() * O.array()).rowwise().sum();
       for (int64_t i = 0; i < Lq; ++i)
         dS.row(i) = (T(scale) * P.row(i).array() * (dS.row(i).array() - rowdot[i])).matrix();
