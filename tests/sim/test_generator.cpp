@@ -28,7 +28,7 @@ GeneratorSettings tiny_settings() {
   s.width = 160, s.height = 90;
   s.protocol.test = {2, 8.0, {6.5}, 4, 0.0, {15.0, 30.0}};        // 2 x 2 x 4 x 2 = 32 images
   s.protocol.test_hard = {1, 8.0, {7.5}, 2, 0.0, {20.0, 25.0}};   // 4 images
-  s.drive_reach = 35.f;
+  s.drive_reach = 30.f;
   s.lidar.speed = 15.0;
   // old_town_01 (seen style, test + test_hard) and downtown_01 (unseen style, test)
   s.intersections = {s.intersections.front(), s.intersections.back()};
@@ -54,7 +54,7 @@ class Generator : public ::testing::Test {
     base_ = fs::temp_directory_path() / ("trafficloc_gen_" + std::to_string(::getpid()));
     fs::remove_all(base_);
     fs::create_directories(base_);
-    // Run A: interrupted after one intersection, then resumed. Run B: in one go, one thread.
+    // The dataset every test reads: interrupted after one intersection, then resumed.
     GenerateOptions first;
     first.max_intersections = 1;
     const auto r1 = generate_dataset((base_ / "a").string(), tiny_settings(), first);
@@ -63,9 +63,6 @@ class Generator : public ::testing::Test {
     resume.resume = true;
     const auto r2 = generate_dataset((base_ / "a").string(), tiny_settings(), resume);
     resumed_skipped_ = r2.skipped, resumed_generated_ = r2.generated;
-    GeneratorSettings one_thread = tiny_settings();
-    one_thread.threads = 1;  // the bytes must not depend on the number of threads
-    generate_dataset((base_ / "b").string(), one_thread);
   }
   static void TearDownTestSuite() { fs::remove_all(base_); }
 
@@ -81,6 +78,10 @@ TEST_F(Generator, SameSeedGivesByteIdenticalDatasetsAfterAResumeAndOnOneThread) 
   EXPECT_EQ(first_generated_, 1);
   EXPECT_EQ(resumed_skipped_, 1);
   EXPECT_EQ(resumed_generated_, 1);
+  // In one go, on one thread: the bytes must not depend on the number of threads either.
+  GeneratorSettings one_thread = tiny_settings();
+  one_thread.threads = 1;
+  generate_dataset((base_ / "b").string(), one_thread);
   const auto fa = files_under(base_ / "a"), fb = files_under(base_ / "b");
   ASSERT_EQ(fa, fb);
   EXPECT_GT(fa.size(), 40u);
@@ -120,12 +121,12 @@ TEST_F(Generator, ResumeRedoesAnInterruptedIntersection) {
 }
 
 TEST_F(Generator, RefusesToOverwriteUnlessAsked) {
-  EXPECT_THROW(generate_dataset((base_ / "b").string(), tiny_settings()), Error);
+  EXPECT_THROW(generate_dataset((base_ / "a").string(), tiny_settings()), Error);
   GeneratorSettings other = tiny_settings();
   other.seed = 8;
   GenerateOptions resume;
   resume.resume = true;
-  EXPECT_THROW(generate_dataset((base_ / "b").string(), other, resume), Error);  // other settings
+  EXPECT_THROW(generate_dataset((base_ / "a").string(), other, resume), Error);  // other settings
   // A folder that is not a dataset is never deleted.
   fs::create_directories(base_ / "c");
   std::ofstream(base_ / "c" / "notes.txt") << "keep me";
