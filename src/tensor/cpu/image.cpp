@@ -32,12 +32,23 @@ void CpuKernels::im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) 
         const int64_t c = kk / (g.kh * g.kw), i = (kk / g.kw) % g.kh, j = kk % g.kw;
         const T* img = px + (n * g.C + c) * g.H * g.W;
         T* dst = pc + (n * K + kk) * P;
+        // Output columns whose input column ox*stride - pad + j lies inside the image.
+        const int64_t lo = std::min(g.Wo, std::max<int64_t>(0, (g.pad - j + g.stride - 1) / g.stride));
+        const int64_t last = g.W - 1 + g.pad - j;
+        const int64_t hi = std::max(lo, last < 0 ? 0 : std::min<int64_t>(g.Wo, last / g.stride + 1));
         for (int64_t oy = 0; oy < g.Ho; ++oy) {
+          T* row = dst + oy * g.Wo;
           const int64_t y = oy * g.stride - g.pad + i;
-          for (int64_t ox = 0; ox < g.Wo; ++ox) {
-            const int64_t xx = ox * g.stride - g.pad + j;
-            dst[oy * g.Wo + ox] = (y >= 0 && y < g.H && xx >= 0 && xx < g.W) ? img[y * g.W + xx] : T(0);
+          if (y < 0 || y >= g.H) {
+            std::fill(row, row + g.Wo, T(0));
+            continue;
           }
+          const T* src = img + y * g.W + j - g.pad;
+          std::fill(row, row + lo, T(0));
+          if (g.stride == 1) std::copy(src + lo, src + hi, row + lo);
+          else
+            for (int64_t ox = lo; ox < hi; ++ox) row[ox] = src[ox * g.stride];
+          std::fill(row + hi, row + g.Wo, T(0));
         }
       }
   });
