@@ -9,6 +9,23 @@ namespace trafficloc::io {
 
 namespace fs = std::filesystem;
 
+std::string capture_split_of(const std::string& evaluation_split) {
+  if (evaluation_split == "train") return "train";
+  if (evaluation_split == "T1-T7" || evaluation_split == "T10") return "test";
+  if (evaluation_split == "T1-T7_hard") return "test_hard";
+  TL_CHECK(false, "unknown evaluation split '" << evaluation_split << "' (expected train, T1-T7, T1-T7_hard or T10)");
+  return {};
+}
+
+std::vector<std::size_t> images_of_split(const IntersectionRecord& record, const std::string& capture_split) {
+  TL_CHECK(capture_split == "train" || capture_split == "test" || capture_split == "test_hard",
+           "unknown capture split '" << capture_split << "' (expected train, test or test_hard)");
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < record.images.size(); ++i)
+    if (record.images[i].split == capture_split) out.push_back(i);
+  return out;
+}
+
 Dataset::Dataset(std::string root) : root_(std::move(root)) {
   const fs::path index = fs::path(root_) / "dataset.json";
   TL_CHECK(fs::exists(index), "no dataset at " << root_ << " (dataset.json is missing)");

@@ -135,3 +135,17 @@ TEST(DatasetFormat, MalformedFilesGiveClearErrors) {
   EXPECT_THROW(read_intersection_record((dir / "l.json").string()), Error);
   fs::remove_all(dir);
 }
+
+TEST(DatasetFormat, EvaluationSplitsMapToCaptureSplits) {
+  EXPECT_EQ(capture_split_of("T1-T7"), "test");
+  EXPECT_EQ(capture_split_of("T10"), "test");
+  EXPECT_EQ(capture_split_of("T1-T7_hard"), "test_hard");
+  EXPECT_EQ(capture_split_of("train"), "train");
+  EXPECT_THROW(capture_split_of("T8"), Error);
+  IntersectionRecord r = sample_record();
+  r.images[1].split = "test_hard";
+  EXPECT_EQ(images_of_split(r, "train"), (std::vector<std::size_t>{0, 2}));
+  EXPECT_EQ(images_of_split(r, "test_hard"), (std::vector<std::size_t>{1}));
+  EXPECT_TRUE(images_of_split(r, "test").empty());
+  EXPECT_THROW(images_of_split(r, "validation"), Error);
+}

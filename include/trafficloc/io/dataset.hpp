@@ -1,6 +1,7 @@
 #pragma once
 // Reading a generated dataset: the index, each intersection's record, map, images and depth.
 #include <string>
+#include <vector>
 
 #include "trafficloc/geometry/point_cloud.hpp"
 #include "trafficloc/geometry/projection.hpp"
@@ -8,6 +9,13 @@
 #include "trafficloc/io/image.hpp"
 
 namespace trafficloc::io {
+
+// The capture split of the images an evaluation split uses: "train" -> train, "T1-T7" and
+// "T10" -> test, "T1-T7_hard" -> test_hard. Throws trafficloc::Error for other names.
+std::string capture_split_of(const std::string& evaluation_split);
+
+// Indices of the record's images of one capture split (train, test or test_hard), ascending.
+std::vector<std::size_t> images_of_split(const IntersectionRecord& record, const std::string& capture_split);
 
 class Dataset {
  public:
