@@ -16,6 +16,14 @@ option(TRAFFICLOC_NATIVE "Optimise for the build machine's CPU (-march=native)" 
 if(TRAFFICLOC_NATIVE AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-march=native>)
 endif()
+# Debian's PCL is built for baseline x86-64, where Eigen aligns to 16 bytes and allocates with
+# plain malloc. Code built with -march=native would otherwise align to 64 bytes, change the
+# layout of Eigen members and use Eigen's own aligned malloc, and memory or objects crossing into
+# PCL would then be freed or read the wrong way (heap corruption). One alignment everywhere.
+add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
+# And keep the executables from exporting the Eigen (and other template) code of our static
+# libraries: PCL's shared libraries would otherwise bind to our copies instead of their own.
+add_link_options(LINKER:--exclude-libs,ALL)
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false positives inside Eigen's AVX-512 kernels.

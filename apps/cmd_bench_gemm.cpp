@@ -69,21 +69,34 @@ Result time_backend(Backend& be, const GemmDesc& d, const std::vector<float>& a,
   return res;
 }
 
-double time_plain_eigen(const Shape& s, const std::vector<float>& a, const std::vector<float>& b, int runs,
-                        int threads) {
-  Eigen::setNbThreads(threads);
-  Eigen::Map<const RowMat> A(a.data(), s.M, s.K), B(b.data(), s.K, s.N);
-  RowMat C(s.M, s.N);
-  C.noalias() = A * B;
-  std::vector<double> t;
+// The CPU backend and a plain Eigen product of the same shape, timed alternately run by run so
+// that both see the same machine state (turbo, caches, other processes).
+struct CpuPair {
+  double backend_ms, plain_ms;
+};
+
+CpuPair time_cpu_against_plain_eigen(cpu::CpuBackend& be, const GemmDesc& d, const std::vector<float>& a,
+                                     const std::vector<float>& b, int runs, std::vector<float>& out) {
+  auto A = be.allocate(a.size() * 4), B = be.allocate(b.size() * 4), C = be.allocate(size_t(d.M * d.N) * 4);
+  be.upload(A, a.data(), a.size() * 4);
+  be.upload(B, b.data(), b.size() * 4);
+  Eigen::setNbThreads(be.threads());
+  Eigen::Map<const RowMat> PA(a.data(), d.M, d.K), PB(b.data(), d.K, d.N);
+  RowMat PC(d.M, d.N);
+  be.gemm(d, A, B, C);  // warm-up both
+  PC.noalias() = PA * PB;
+  std::vector<double> tb, tp;
   for (int r = 0; r < runs; ++r) {
-    const double t0 = now_ms();
-    C.noalias() = A * B;
-    t.push_back(now_ms() - t0);
+    double t0 = now_ms();
+    be.gemm(d, A, B, C);
+    tb.push_back(now_ms() - t0);
+    t0 = now_ms();
+    PC.noalias() = PA * PB;
+    tp.push_back(now_ms() - t0);
   }
-  volatile float sink = C(0, 0);
-  (void)sink;
-  return median(t);
+  out.resize(size_t(d.M * d.N));
+  be.download(C, out.data(), out.size() * 4);
+  return {median(tb), median(tp)};
 }
 
 int run_bench_gemm(const Args& args) {
@@ -139,8 +152,10 @@ int run_bench_gemm(const Args& args) {
     std::vector<float> c_vk, c_cpu;
     const Result rv = time_backend(vkb, d, a, b, runs, &c_vk, &vkb.context());
     for (const auto& e : vkb.context().profiler().events()) all_events.add(e);
-    const Result rc = time_backend(cpub, d, a, b, runs, &c_cpu, nullptr);
-    const double re = time_plain_eigen(s, a, b, runs, cpub.threads());
+    const CpuPair cp = time_cpu_against_plain_eigen(cpub, d, a, b, runs, c_cpu);
+    Result rc;
+    rc.ms_wall = rc.ms_timestamp = cp.backend_ms;
+    const double re = cp.plain_ms;
     double err = 0, scale = 0;
     for (size_t i = 0; i < c_vk.size(); ++i) {
       err = std::max(err, double(std::fabs(c_vk[i] - c_cpu[i])));

@@ -15,7 +15,6 @@ trafficloc_add_module(sim
     shading.cpp
     renderer.cpp
     lidar.cpp
-    map_voxel_grid.cpp
     capture_protocol.cpp
     tile_association.cpp
     dataset_generator.cpp

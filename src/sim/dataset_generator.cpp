@@ -13,7 +13,7 @@
 #include "trafficloc/geometry/point_cloud_io.hpp"
 #include "trafficloc/io/image.hpp"
 #include "trafficloc/sim/intersection_scene.hpp"
-#include "trafficloc/sim/map_voxel_grid.hpp"
+#include "trafficloc/geometry/voxel_downsample.hpp"
 #include "trafficloc/sim/random.hpp"
 #include "trafficloc/sim/ray_caster.hpp"
 #include "trafficloc/sim/renderer.hpp"
@@ -154,7 +154,7 @@ io::IntersectionRecord generate_intersection(const std::string& folder, const In
                                                 settings.lidar, Eigen::AlignedBox3f(rec.crop_min, rec.crop_max),
                                                 derive_seed(spec.seed, {10}), settings.threads, &stats);
     TL_CHECK(!raw.empty(), spec.name << ": the LiDAR drive saw nothing inside the crop");
-    map = voxel_grid_centroids(raw, settings.voxel);
+    map = voxel_downsample(raw, settings.voxel);  // PCL VoxelGrid
     rec.lidar_rays = stats.rays;
     rec.lidar_returns = stats.returns;
     rec.lidar_drive_m = stats.drive_length;

@@ -6,6 +6,5 @@ trafficloc_add_test(test_sim
     test_renderer.cpp
     test_tile_association.cpp
     test_generator.cpp
-    test_map_voxel_grid.cpp
   LIBS trafficloc::sim trafficloc::io trafficloc::geometry
   LABELS sim)
