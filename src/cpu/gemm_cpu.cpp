@@ -31,7 +31,12 @@ void product(const GemmDesc& d, const MA& A, const MB& B, MC& C) {
 void one_product(const GemmDesc& d, const float* a, const float* b, float* c, const float* bias, int threads) {
   const int64_t lda = d.lda_or_dense(), ldb = d.ldb_or_dense(), ldc = d.ldc_or_dense();
   Map C(c, d.M, d.N, Eigen::OuterStride<>(ldc));
-  if (d.K == 0) {
+  const bool dense = lda == (d.trans_a ? d.M : d.K) && ldb == (d.trans_b ? d.K : d.N) && ldc == d.N;
+  if (dense && d.K > 0 && !d.trans_a && !d.trans_b && d.alpha == 1.f && d.beta == 0.f) {
+    // The most common case, written exactly as a plain Eigen product.
+    Eigen::Map<RowMat> Cd(c, d.M, d.N);
+    Cd.noalias() = Eigen::Map<const RowMat>(a, d.M, d.K) * Eigen::Map<const RowMat>(b, d.K, d.N);
+  } else if (d.K == 0) {
     if (d.beta == 0.f) C.setZero();
     else C *= d.beta;
   } else {
