@@ -112,7 +112,7 @@ std::vector<Workload> workloads() {
   w.push_back({"fusion_fwd", "fusion block fwd (self+cross both ways, C 256, 576 + 512 tokens)", block, 0, fusion(false)});
   w.push_back({"fusion_fwd_bwd", "fusion block fwd + bwd", 3 * block, 0, fusion(true)});
   const int64_t H = 144, W = 256;
-  w.push_back({"conv2d_3x3", "conv2d 3x3 64->64 at 144x256 (im2col + GEMM)", 2.0 * 64 * 64 * 9 * H * W, 0, [](Backend& be) {
+  w.push_back({"conv2d_3x3", "conv2d 3x3 64->64 at 144x256 (im2col + GEMM; Vulkan GPUs: implicit GEMM)", 2.0 * 64 * 64 * 9 * H * W, 0, [](Backend& be) {
                  auto x = random_tensor(be, {1, 64, H, W}, 7), wt = random_tensor(be, {64, 64, 3, 3}, 8), b = random_tensor(be, {64}, 9);
                  return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;

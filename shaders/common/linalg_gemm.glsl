@@ -1,5 +1,11 @@
-// Register-blocked GEMM body shared by the texel-buffer and storage-buffer variants.
-// The including shader defines LOAD_A(texel_index) and LOAD_B(texel_index) returning vec4.
+// Register-blocked GEMM body shared by the texel-buffer and storage-buffer GEMMs and the
+// implicit-GEMM convolution. The including shader says how operands are read:
+//   A_SETUP()      declarations made once per invocation before the K loop (sees m0, batch)
+//   LOAD_A(i, k4)  vec4: k = 4*k4 .. 4*k4+3 of row m0 + i
+//   B_SETUP()      declarations made once per invocation (sees col_base, lanes, batch)
+//   B_ROW(k)       declarations made once per k, before the TN4 loads of that row
+//   LOAD_B(j)      vec4: columns 4*(col_base + lanes*j) .. +3 of row k
+//   GEMM_EXTRA_PARAMS  optional extra push-constant fields after the GEMM ones
 //
 // Operands are "packed": A as rows of K4 texels (each texel = 4 consecutive k of one row m),
 // B as rows of N4 texels (each texel = 4 consecutive n of one row k), rows padded with zeros.
@@ -24,6 +30,9 @@ layout(push_constant) uniform Params {
   float alpha, beta;
   int bias_mode;  // 0 none, 1 per row, 2 per column
   int act;        // 0 none, 1 ReLU, 2 GELU (tanh)
+#ifdef GEMM_EXTRA_PARAMS
+  GEMM_EXTRA_PARAMS
+#endif
 } p;
 
 float activate(float x) {
@@ -39,12 +48,8 @@ void main() {
   const int m0 = int(gl_WorkGroupID.y) * TM;
   const int batch = int(gl_WorkGroupID.z);
 
-  int a_row[TM];
-  [[unroll]] for (int i = 0; i < TM; ++i)
-    a_row[i] = p.offA4 + batch * p.strideA4 + min(m0 + i, p.M - 1) * p.lda4;
-  int b_col[TN4];
-  [[unroll]] for (int j = 0; j < TN4; ++j)
-    b_col[j] = p.offB4 + batch * p.strideB4 + min(col_base + lanes * j, p.N4 - 1);
+  A_SETUP()
+  B_SETUP()
 
   vec4 acc[TM][TN4];
   [[unroll]] for (int i = 0; i < TM; ++i)
@@ -54,11 +59,12 @@ void main() {
   for (; k4 + KU <= p.K4; k4 += KU) {
     [[unroll]] for (int u = 0; u < KU; ++u) {
       vec4 a[TM];
-      [[unroll]] for (int i = 0; i < TM; ++i) a[i] = LOAD_A(a_row[i] + k4 + u);
+      [[unroll]] for (int i = 0; i < TM; ++i) a[i] = LOAD_A(i, k4 + u);
       [[unroll]] for (int kk = 0; kk < 4; ++kk) {
-        const int brow = (4 * (k4 + u) + kk) * p.ldb4;
+        const int k = 4 * (k4 + u) + kk;
+        B_ROW(k)
         vec4 b[TN4];
-        [[unroll]] for (int j = 0; j < TN4; ++j) b[j] = LOAD_B(brow + b_col[j]);
+        [[unroll]] for (int j = 0; j < TN4; ++j) b[j] = LOAD_B(j);
         [[unroll]] for (int i = 0; i < TM; ++i)
           [[unroll]] for (int j = 0; j < TN4; ++j) acc[i][j] = fma(vec4(a[i][kk]), b[j], acc[i][j]);
       }
@@ -66,11 +72,12 @@ void main() {
   }
   for (; k4 < p.K4; ++k4) {
     vec4 a[TM];
-    [[unroll]] for (int i = 0; i < TM; ++i) a[i] = LOAD_A(a_row[i] + k4);
+    [[unroll]] for (int i = 0; i < TM; ++i) a[i] = LOAD_A(i, k4);
     [[unroll]] for (int kk = 0; kk < 4; ++kk) {
-      const int brow = (4 * k4 + kk) * p.ldb4;
+      const int k = 4 * k4 + kk;
+      B_ROW(k)
       vec4 b[TN4];
-      [[unroll]] for (int j = 0; j < TN4; ++j) b[j] = LOAD_B(brow + b_col[j]);
+      [[unroll]] for (int j = 0; j < TN4; ++j) b[j] = LOAD_B(j);
       [[unroll]] for (int i = 0; i < TM; ++i)
         [[unroll]] for (int j = 0; j < TN4; ++j) acc[i][j] = fma(vec4(a[i][kk]), b[j], acc[i][j]);
     }

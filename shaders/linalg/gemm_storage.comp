@@ -4,6 +4,7 @@
 // small for the operands.
 layout(set = 0, binding = 0) readonly buffer AIn { vec4 A[]; };
 layout(set = 0, binding = 1) readonly buffer BIn { vec4 B[]; };
-#define LOAD_A(i) A[(i)]
-#define LOAD_B(i) B[(i)]
+#define FETCH_A(i) A[(i)]
+#define FETCH_B(i) B[(i)]
+#include "linalg_gemm_packed.glsl"
 #include "linalg_gemm.glsl"

@@ -3,6 +3,7 @@
 // GEMM with A and B read through RGBA32F uniform texel buffers (fastest on lavapipe).
 layout(set = 0, binding = 0) uniform samplerBuffer A;
 layout(set = 0, binding = 1) uniform samplerBuffer B;
-#define LOAD_A(i) texelFetch(A, (i))
-#define LOAD_B(i) texelFetch(B, (i))
+#define FETCH_A(i) texelFetch(A, (i))
+#define FETCH_B(i) texelFetch(B, (i))
+#include "linalg_gemm_packed.glsl"
 #include "linalg_gemm.glsl"

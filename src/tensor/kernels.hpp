@@ -83,6 +83,12 @@ class Kernels {
   };
   // cols (N, C*kh*kw, Ho*Wo)
   virtual void im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) = 0;
+  // y = conv2d(x, w) + bias as an implicit GEMM, without storing the im2col matrix, where a
+  // backend has one (Vulkan). Returns false when it has none (the op then runs im2col + GEMM).
+  virtual bool conv2d_implicit(const Tensor& /*x*/, const Tensor& /*w*/, const Tensor& /*bias*/,
+                               const Tensor& /*y*/, const ConvGeom& /*g*/) {
+    return false;
+  }
   virtual void col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) = 0;
   virtual void depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& b,
                               const Tensor& y, const ConvGeom& g) = 0;

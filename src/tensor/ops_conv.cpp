@@ -51,17 +51,26 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
   const Kernels::ConvGeom g = conv_geometry(x, w, stride, padding, false, "conv2d");
   const int64_t Cout = w.dim(0), K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
   check_bias(x, bias, Cout, "conv2d");
-  Tensor cols = empty_like(x, {g.N, K, P}, x.dtype());
   Tensor y = empty_like(x, {g.N, Cout, g.Ho, g.Wo}, x.dtype());
   if (y.numel() == 0) return y;
-  kernels_for(x).im2col(x, cols, g);
-  GemmDesc d;
-  d.M = Cout; d.N = P; d.K = K;
-  d.batch = g.N; d.stride_a = 0; d.stride_b = K * P; d.stride_c = Cout * P;
-  d.bias = bias.defined() ? BiasMode::PerRow : BiasMode::None;
-  gemm(d, w, cols, y, bias);
+  auto im2col = [x, g, K, P] {
+    Tensor cols = empty_like(x, {g.N, K, P}, x.dtype());
+    kernels_for(x).im2col(x, cols, g);
+    return cols;
+  };
+  // Vulkan runs an implicit GEMM (no K x P matrix in memory); the CPU expands im2col and runs
+  // Eigen's GEMM on it. The backward needs the expanded matrix for dW either way.
+  Tensor cols;
+  if (!kernels_for(x).conv2d_implicit(x, w, bias, y, g)) {
+    cols = im2col();
+    GemmDesc d;
+    d.M = Cout; d.N = P; d.K = K;
+    d.batch = g.N; d.stride_a = 0; d.stride_b = K * P; d.stride_c = Cout * P;
+    d.bias = bias.defined() ? BiasMode::PerRow : BiasMode::None;
+    gemm(d, w, cols, y, bias);
+  }
   if (should_record({&x, &w, &bias})) {
-    record("conv2d", {x, w, bias}, {&y}, [x, w, bias, cols, g, Cout, K, P](const std::vector<Tensor>& gr) {
+    record("conv2d", {x, w, bias}, {&y}, [x, w, bias, cols, im2col, g, Cout, K, P](const std::vector<Tensor>& gr) {
       const Tensor& gy = gr[0];
       Tensor gx, gw, gb;
       if (x.requires_grad()) {
@@ -74,11 +83,12 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
         kernels_for(x).col2im(dcols, gx, g);
       }
       if (w.requires_grad()) {
+        const Tensor c = cols.defined() ? cols : im2col();
         gw = empty_like(w);
         for (int64_t n = 0; n < g.N; ++n) {  // dW = sum_n dY_n cols_n^T
           GemmDesc d;
           d.M = Cout; d.N = K; d.K = P; d.trans_b = true; d.beta = n ? 1.f : 0.f;
-          gemm(d, gy.rows(n, n + 1), cols.rows(n, n + 1), gw);
+          gemm(d, gy.rows(n, n + 1), c.rows(n, n + 1), gw);
         }
       }
       if (bias.defined() && bias.requires_grad()) gb = bias_grad(gy);

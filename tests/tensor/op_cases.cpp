@@ -67,6 +67,9 @@ std::vector<OpCase> op_cases() {
                [](const Ts& x) { return Ts{conv2d(x[0], x[1], x[2], 1, 1)}; }});
   c.push_back({"conv2d_stride2", {{1, 2, 7, 6}, {3, 2, 2, 3}, {3}},
                [](const Ts& x) { return Ts{conv2d(x[0], x[1], x[2], 2, 0)}; }});
+  // More output channels and pixels than one implicit-GEMM tile, K = 45 (not a multiple of 4).
+  c.push_back({"conv2d_tiles", {{2, 5, 13, 11}, {20, 5, 3, 3}},
+               [](const Ts& x) { return Ts{conv2d(x[0], x[1], Tensor(), 1, 1)}; }});
   c.push_back({"depthwise_pad1", {{2, 3, 7, 6}, {3, 1, 3, 3}, {3}},
                [](const Ts& x) { return Ts{depthwise_conv2d(x[0], x[1], x[2], 1, 1)}; }});
   c.push_back({"depthwise_stride2", {{1, 2, 7, 5}, {2, 1, 3, 3}},

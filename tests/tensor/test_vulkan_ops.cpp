@@ -5,10 +5,13 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include "op_cases.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
 #include "trafficloc/nn/adam.hpp"
+#include "trafficloc/tensor/autograd.hpp"
+#include "trafficloc/tensor/conv.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace trafficloc::tensor::testing {
@@ -71,6 +74,17 @@ TEST_P(VulkanVsCpu, ForwardAndBackwardAgree) {
     expect_close(got.outputs[j], ref.outputs[j], oc.vulkan_tol, oc.name + " output " + std::to_string(j));
   for (std::size_t i = 0; i < ref.grads.size(); ++i)
     expect_close(got.grads[i], ref.grads[i], oc.vulkan_tol, oc.name + " gradient " + std::to_string(i));
+  if (oc.name.rfind("conv2d", 0) == 0) {
+    // Again with the implicit-GEMM forward (lavapipe defaults to im2col), whose backward
+    // expands im2col itself.
+    setenv("TRAFFICLOC_CONV2D", "implicit", 1);
+    const RunResult imp = run_case(shared_vulkan(), oc, inputs, 7);
+    unsetenv("TRAFFICLOC_CONV2D");
+    for (std::size_t j = 0; j < ref.outputs.size(); ++j)
+      expect_close(imp.outputs[j], ref.outputs[j], oc.vulkan_tol, oc.name + " implicit output");
+    for (std::size_t i = 0; i < ref.grads.size(); ++i)
+      expect_close(imp.grads[i], ref.grads[i], oc.vulkan_tol, oc.name + " implicit gradient");
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Ops, VulkanVsCpu, ::testing::ValuesIn(op_cases()),
@@ -104,6 +118,51 @@ TEST(VulkanOps, DiscreteGpuMemoryPathAgrees) {
     ++checked;
   }
   EXPECT_EQ(checked, 5);
+}
+
+// Runs conv2d forward on Vulkan with TRAFFICLOC_CONV2D = algo; returns the output and the
+// names of the kernels it dispatched.
+std::pair<std::vector<float>, std::vector<std::string>> conv_with(const char* algo, const Shape& xs, const Shape& ws,
+                                                                  int stride, int pad) {
+  setenv("TRAFFICLOC_CONV2D", algo, 1);
+  vk::ContextOptions o;
+  o.profiling = true;
+  vk::VulkanBackend be(o);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> U(-1.f, 1.f);
+  auto random = [&](const Shape& s) {
+    std::vector<float> v(size_t(numel_of(s)));
+    for (auto& e : v) e = U(rng);
+    return Tensor::from_host(be, s, std::span<const float>(v));
+  };
+  Tensor x = random(xs), w = random(ws), b = random({ws[0]});
+  be.finish();
+  be.context().profiler().reset();
+  NoGradGuard no_grad;
+  std::vector<float> out = conv2d(x, w, b, stride, pad).to_host();
+  std::vector<std::string> kernels;
+  for (const auto& e : be.context().profiler().events()) kernels.push_back(e.name);
+  unsetenv("TRAFFICLOC_CONV2D");
+  return {out, kernels};
+}
+
+TEST(VulkanOps, Conv2dImplicitGemmMatchesIm2col) {
+  for (auto [xs, ws, stride, pad] : {std::tuple<Shape, Shape, int, int>{{2, 5, 13, 11}, {20, 5, 3, 3}, 1, 1},
+                                     std::tuple<Shape, Shape, int, int>{{1, 3, 9, 10}, {7, 3, 2, 3}, 2, 0}}) {
+    const auto [implicit, k1] = conv_with("implicit", xs, ws, stride, pad);
+    const auto [explicit_, k2] = conv_with("im2col", xs, ws, stride, pad);
+    // Inference with the implicit GEMM: one kernel, no im2col matrix in memory.
+    ASSERT_EQ(k1.size(), 1u);
+    EXPECT_NE(k1[0].find("nn/conv2d_implicit"), std::string::npos) << k1[0];
+    EXPECT_GE(k2.size(), 2u);  // im2col, then the GEMM
+    ASSERT_EQ(implicit.size(), explicit_.size());
+    for (size_t i = 0; i < implicit.size(); ++i) ASSERT_NEAR(implicit[i], explicit_[i], 2e-5) << i;
+  }
+}
+
+TEST(VulkanOps, Conv2dRejectsAnUnknownAlgorithm) {
+  EXPECT_THROW(conv_with("winograd", {1, 1, 4, 4}, {1, 1, 3, 3}, 1, 1), Error);
+  unsetenv("TRAFFICLOC_CONV2D");
 }
 
 TEST(VulkanOps, OneSubmitPerForward) {

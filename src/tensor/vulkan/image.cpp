@@ -1,5 +1,7 @@
 // Vulkan kernels for image ops.
 #include <algorithm>
+#include <cstdlib>
+#include <string>
 
 #include "dispatch.hpp"
 #include "vulkan_kernels.hpp"
@@ -18,6 +20,64 @@ GeomPush geom(const detail::Kernels::ConvGeom& g) {
 void VulkanKernels::im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) {
   struct { GeomPush g; uint32_t x_off, c_off; } p{geom(g), off(x), off(cols)};
   run_1d(x, "nn/im2col", {rd(x), wr(cols)}, p, g.N * g.C * g.kh * g.kw * g.Wo, 64);
+}
+
+namespace {
+// TRAFFICLOC_CONV2D=implicit|im2col picks the conv2d forward; by default GPUs run the implicit
+// GEMM and CPU devices (lavapipe) expand im2col, where the implicit kernel's per-pixel gathers
+// measured 4x slower than im2col + the texel-buffer GEMM (356 vs 92 ms for 3x3 64->64 at
+// 144x256) although it saves the K x P matrix.
+bool use_implicit_conv(const vk::Context& ctx) {
+  if (const char* e = std::getenv("TRAFFICLOC_CONV2D"); e && *e) {
+    const std::string v = e;
+    TL_CHECK(v == "implicit" || v == "im2col", "TRAFFICLOC_CONV2D must be 'implicit' or 'im2col', got '" << v << "'");
+    return v == "implicit";
+  }
+  return ctx.device().type != vk::DeviceType::Cpu;
+}
+}  // namespace
+
+bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tensor& b, const Tensor& y,
+                                    const ConvGeom& g) {
+  if (!use_implicit_conv(context_of(x))) return false;
+  // Push constants of shaders/nn/conv2d_implicit.comp: the GEMM fields, then the geometry.
+  struct {
+    int32_t M, N, K4, N4, lda4, ldb4, ldc, offA4, offB4, offC, offBias, strideA4, strideB4, strideC, strideBias;
+    float alpha, beta;
+    int32_t bias_mode, act;
+    int32_t K, Cin, H, W, Wo, stride, pad, KH, KW;
+  } p{};
+  static_assert(sizeof(p) <= 128);
+  const int64_t Cout = w.dim(0), K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
+  const Tensor& bias = b.defined() ? b : w;
+  p.M = int32_t(u32(Cout));
+  p.N = int32_t(u32(P));
+  p.K4 = int32_t(u32((K + 3) / 4));
+  p.N4 = int32_t(u32((P + 3) / 4));
+  p.ldc = p.N;
+  p.offA4 = int32_t(off(w));
+  p.offB4 = int32_t(off(x));
+  p.offC = int32_t(off(y));
+  p.offBias = int32_t(off(bias));
+  p.strideB4 = int32_t(u32(g.C * g.H * g.W));
+  p.strideC = int32_t(u32(Cout * P));
+  p.alpha = 1.f;
+  p.bias_mode = b.defined() ? 1 : 0;
+  p.K = int32_t(u32(K));
+  p.Cin = int32_t(g.C);
+  p.H = int32_t(g.H);
+  p.W = int32_t(g.W);
+  p.Wo = int32_t(g.Wo);
+  p.stride = int32_t(g.stride);
+  p.pad = int32_t(g.pad);
+  p.KH = int32_t(g.kh);
+  p.KW = int32_t(g.kw);
+  // 8 lanes, 16 output channels x 8 pixels per invocation, K unrolled twice (as the GEMM).
+  constexpr uint32_t lanes = 8, tm = 16, tn4 = 2, ku = 2;
+  const uint32_t gx = u32((p.N4 + lanes * tn4 - 1) / (lanes * tn4)), gy = u32((Cout + tm - 1) / tm);
+  context_of(x).dispatch(vk::Kernel{"nn/conv2d_implicit", {lanes, tm, tn4, ku}}, {rd(w), rd(x), wr(y), rd(bias)}, p,
+                         gx, gy, u32(g.N));
+  return true;
 }
 
 void VulkanKernels::col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) {

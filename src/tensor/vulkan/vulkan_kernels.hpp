@@ -30,6 +30,8 @@ class VulkanKernels final : public detail::Kernels {
   bool attention_backward(const Tensor& q, const Tensor& k, const Tensor& v, const Tensor& o, const Tensor& lse, const Tensor& go, const Tensor& glogits, const std::vector<int>& head_to_logit, const Tensor& gq, const Tensor& gk, const Tensor& gv, int64_t B, int64_t Lq, int64_t Lk, int64_t H, int64_t D, float scale) override;
   void im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) override;
   void col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) override;
+  bool conv2d_implicit(const Tensor& x, const Tensor& w, const Tensor& bias, const Tensor& y,
+                       const ConvGeom& g) override;
   void depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& b, const Tensor& y, const ConvGeom& g) override;
   void depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy, const Tensor& gx, const Tensor& gw, const ConvGeom& g) override;
   void max_pool2x2(const Tensor& x, const Tensor& y, const Tensor& idx, int64_t P, int64_t H, int64_t W) override;
