@@ -328,6 +328,10 @@ void Context::Impl::collect_timestamps(Batch& b) {
   }
 }
 
+std::shared_ptr<DeviceBuffer> Context::Impl::staging_buffer(std::size_t bytes, Backend& owner) {
+  return std::make_shared<DeviceBuffer>(*staging_memory, staging_memory->allocate(bytes), bytes, owner, device);
+}
+
 void Context::Impl::finish_pending_uses(Buffer& buf) {
   if (static_cast<DeviceBuffer&>(buf).pending_uses > 0) {
     flush();
@@ -370,8 +374,7 @@ void Context::upload(const BufferSlice& dst, const void* src, std::size_t bytes)
     return;
   }
   // Staging: copy into a host-visible buffer now, record the device copy in stream order.
-  auto staging = std::make_shared<DeviceBuffer>(*I.staging_memory, I.staging_memory->allocate(bytes), bytes,
-                                                db.backend(), I.device);
+  auto staging = I.staging_buffer(bytes, db.backend());
   std::memcpy(staging->host_data(), src, bytes);
   copy(BufferSlice(*staging), dst, bytes);
 }
@@ -387,8 +390,7 @@ void Context::download(const BufferSlice& src, void* dst, std::size_t bytes) {
     std::memcpy(dst, static_cast<const unsigned char*>(db.host_data()) + src.offset, bytes);
     return;
   }
-  auto staging = std::make_shared<DeviceBuffer>(*I.staging_memory, I.staging_memory->allocate(bytes), bytes,
-                                                db.backend(), I.device);
+  auto staging = I.staging_buffer(bytes, db.backend());
   copy(src, BufferSlice(*staging), bytes);
   finish();
   std::memcpy(dst, staging->host_data(), bytes);

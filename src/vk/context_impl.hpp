@@ -79,6 +79,8 @@ struct Context::Impl {
   void wait_until(Ticket t);
   void collect_timestamps(Batch& b);
   void finish_pending_uses(Buffer& buf);
+  // A host-visible buffer for one staged upload or download (discrete-GPU memory path).
+  std::shared_ptr<DeviceBuffer> staging_buffer(std::size_t bytes, Backend& owner);
   Ticket flush();
 };
 
