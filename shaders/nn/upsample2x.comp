@@ -1,13 +1,14 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Bilinear x2 with half-pixel centres (align_corners = false), edges clamped.
+// Bilinear x2, edges clamped: half-pixel centres (align_corners = false) or TF's legacy
+// source = o / 2 (half_pixel = 0).
 #include "nn_common.glsl"
 layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) writeonly buffer Y { REAL y[]; };
-layout(push_constant) uniform P { uint planes, H, W, x_off, y_off; } p;
+layout(push_constant) uniform P { uint planes, H, W, x_off, y_off, half_pixel; } p;
 void source(uint o, uint n, out uint i0, out uint i1, out float w1) {
-  float s = max((float(o) + 0.5) * 0.5 - 0.5, 0.0);
+  float s = p.half_pixel != 0u ? max((float(o) + 0.5) * 0.5 - 0.5, 0.0) : float(o) * 0.5;
   i0 = min(uint(s), n - 1u);
   i1 = min(i0 + 1u, n - 1u);
   w1 = s - float(i0);

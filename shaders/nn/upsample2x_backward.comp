@@ -6,9 +6,9 @@
 layout(local_size_x = 256) in;
 layout(std430, binding = 0) readonly buffer GY { REAL gy[]; };
 layout(std430, binding = 1) writeonly buffer GX { REAL gx[]; };
-layout(push_constant) uniform P { uint planes, H, W, gy_off, gx_off; } p;
+layout(push_constant) uniform P { uint planes, H, W, gy_off, gx_off, half_pixel; } p;
 void source(uint o, uint n, out uint i0, out uint i1, out float w1) {
-  float s = max((float(o) + 0.5) * 0.5 - 0.5, 0.0);
+  float s = p.half_pixel != 0u ? max((float(o) + 0.5) * 0.5 - 0.5, 0.0) : float(o) * 0.5;
   i0 = min(uint(s), n - 1u);
   i1 = min(i0 + 1u, n - 1u);
   w1 = s - float(i0);

@@ -100,9 +100,16 @@ class Kernels {
                            int64_t H, int64_t W) = 0;
   virtual void max_pool2x2_backward(const Tensor& gy, const Tensor& idx, const Tensor& gx,
                                     int64_t P, int64_t H, int64_t W) = 0;
-  virtual void upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W) = 0;
+  // Bilinear x2 on (P, H, W) planes; half_pixel: source (o + 0.5) / 2 - 0.5, else o / 2 (TF's
+  // legacy ResizeBilinear).
+  virtual void upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W,
+                          bool half_pixel) = 0;
   virtual void upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t P, int64_t H,
-                                   int64_t W) = 0;
+                                   int64_t W, bool half_pixel) = 0;
+  // y (P, Ho, Wo) = x (P, H, W) moved by (top, left), zeros outside; negative offsets crop
+  // (the backward of a zero pad).
+  virtual void pad2d(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W,
+                     int64_t Ho, int64_t Wo, int64_t top, int64_t left) = 0;
   virtual void gather_rows(const Tensor& x, const Tensor& index, const Tensor& y, int64_t M,
                            int64_t C) = 0;
   // gx[r] = sum of gy[positions[offsets[r] .. offsets[r+1])]

@@ -146,16 +146,43 @@ Tensor global_avg_pool(const Tensor& x) {
   return mean(flat, 2);
 }
 
-Tensor upsample_bilinear2x(const Tensor& x) {
-  check_real(x, "upsample_bilinear2x");
-  TL_CHECK(x.rank() == 4, "upsample_bilinear2x: input must be (N, C, H, W), got " << to_string(x.shape()));
+namespace {
+Tensor upsample2x(const Tensor& x, bool half_pixel, const char* name) {
+  check_real(x, name);
+  TL_CHECK(x.rank() == 4, name << ": input must be (N, C, H, W), got " << to_string(x.shape()));
   const int64_t P = x.dim(0) * x.dim(1), H = x.dim(2), W = x.dim(3);
   Tensor y = empty_like(x, {x.dim(0), x.dim(1), 2 * H, 2 * W}, x.dtype());
-  if (y.numel()) kernels_for(x).upsample2x(x, y, P, H, W);
+  if (y.numel()) kernels_for(x).upsample2x(x, y, P, H, W, half_pixel);
   if (should_record({&x})) {
-    record("upsample_bilinear2x", {x}, {&y}, [x, P, H, W](const std::vector<Tensor>& g) {
+    record(name, {x}, {&y}, [x, P, H, W, half_pixel](const std::vector<Tensor>& g) {
       Tensor gx = empty_like(x);
-      if (x.numel()) kernels_for(x).upsample2x_backward(g[0], gx, P, H, W);
+      if (x.numel()) kernels_for(x).upsample2x_backward(g[0], gx, P, H, W, half_pixel);
+      return std::vector<Tensor>{gx};
+    });
+  }
+  return y;
+}
+}  // namespace
+
+Tensor upsample_bilinear2x(const Tensor& x) { return upsample2x(x, true, "upsample_bilinear2x"); }
+
+Tensor upsample_bilinear2x_asymmetric(const Tensor& x) {
+  return upsample2x(x, false, "upsample_bilinear2x_asymmetric");
+}
+
+Tensor pad2d(const Tensor& x, int top, int bottom, int left, int right) {
+  check_real(x, "pad2d");
+  TL_CHECK(x.rank() == 4, "pad2d: input must be (N, C, H, W), got " << to_string(x.shape()));
+  TL_CHECK(top >= 0 && bottom >= 0 && left >= 0 && right >= 0,
+           "pad2d: padding must be non-negative, got " << top << "/" << bottom << "/" << left << "/" << right);
+  const int64_t P = x.dim(0) * x.dim(1), H = x.dim(2), W = x.dim(3);
+  const int64_t Ho = H + top + bottom, Wo = W + left + right;
+  Tensor y = empty_like(x, {x.dim(0), x.dim(1), Ho, Wo}, x.dtype());
+  if (y.numel()) kernels_for(x).pad2d(x, y, P, H, W, Ho, Wo, top, left);
+  if (should_record({&x})) {
+    record("pad2d", {x}, {&y}, [x, P, H, W, Ho, Wo, top, left](const std::vector<Tensor>& g) {
+      Tensor gx = empty_like(x);
+      if (x.numel()) kernels_for(x).pad2d(g[0], gx, P, Ho, Wo, H, W, -top, -left);
       return std::vector<Tensor>{gx};
     });
   }

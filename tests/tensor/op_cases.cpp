@@ -78,6 +78,14 @@ std::vector<OpCase> op_cases() {
   c.push_back({"global_avg_pool", {{2, 3, 4, 5}}, [](const Ts& x) { return Ts{global_avg_pool(x[0])}; }});
   c.push_back({"upsample_bilinear2x", {{2, 2, 3, 4}}, [](const Ts& x) { return Ts{upsample_bilinear2x(x[0])}; }});
   c.push_back({"upsample_bilinear2x_1", {{1, 1, 1, 3}}, [](const Ts& x) { return Ts{upsample_bilinear2x(x[0])}; }});
+  c.push_back({"upsample_bilinear2x_asymmetric", {{2, 2, 3, 4}},
+               [](const Ts& x) { return Ts{upsample_bilinear2x_asymmetric(x[0])}; }});
+  c.push_back({"upsample_bilinear2x_asymmetric_1", {{1, 1, 1, 3}},
+               [](const Ts& x) { return Ts{upsample_bilinear2x_asymmetric(x[0])}; }});
+  c.push_back({"pad2d", {{2, 3, 4, 5}}, [](const Ts& x) { return Ts{pad2d(x[0], 1, 0, 2, 1)}; }});
+  // TF 'SAME' stride 2 on an even size: pad 0 before and 1 after, then a 3x3 convolution.
+  c.push_back({"pad2d_conv_stride2", {{1, 2, 6, 4}, {3, 2, 3, 3}},
+               [](const Ts& x) { return Ts{conv2d(pad2d(x[0], 0, 1, 0, 1), x[1], Tensor(), 2, 0)}; }});
   c.push_back({"concat_channels", {{2, 3, 4, 5}, {2, 2, 4, 5}, {2, 1, 4, 5}},
                [](const Ts& x) { return Ts{concat_channels({x[0], x[1], x[2]})}; }});
   c.push_back({"gather_rows", {{7, 5}}, [](const Ts& x) {

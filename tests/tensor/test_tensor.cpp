@@ -139,6 +139,33 @@ TEST(Autograd, HostLossGradientInjectedIntoTheGraph) {
   }
 }
 
+TEST(Ops, AsymmetricUpsampleSamplesAtHalfTheOutputIndex) {
+  // TF's legacy ResizeBilinear x2: out[o] = lerp at o / 2, the last column clamped.
+  cpu::CpuBackend be(1);
+  const std::vector<float> v{1, 3, 7, 2, 4, 8};
+  Tensor x = Tensor::from_host(be, {1, 1, 2, 3}, std::span<const float>(v));
+  const std::vector<float> y = upsample_bilinear2x_asymmetric(x).to_host();
+  const std::vector<float> row0{1, 2, 3, 5, 7, 7}, row2{2, 3, 4, 6, 8, 8};
+  ASSERT_EQ(y.size(), 24u);
+  for (int j = 0; j < 6; ++j) {
+    EXPECT_FLOAT_EQ(y[j], row0[j]);
+    EXPECT_FLOAT_EQ(y[6 + j], 0.5f * (row0[j] + row2[j]));
+    EXPECT_FLOAT_EQ(y[12 + j], row2[j]);
+    EXPECT_FLOAT_EQ(y[18 + j], row2[j]);
+  }
+}
+
+TEST(Ops, Pad2dPlacesTheInputAndZerosTheBorder) {
+  cpu::CpuBackend be(1);
+  const std::vector<float> v{1, 2, 3, 4};
+  Tensor x = Tensor::from_host(be, {1, 1, 2, 2}, std::span<const float>(v));
+  Tensor y = pad2d(x, 1, 0, 0, 2);
+  ASSERT_EQ(y.shape(), (Shape{1, 1, 3, 4}));
+  const std::vector<float> want{0, 0, 0, 0, 1, 2, 0, 0, 3, 4, 0, 0};
+  EXPECT_EQ(y.to_host(), want);
+  EXPECT_THROW(pad2d(x, -1, 0, 0, 0), Error);
+}
+
 TEST(Ops, AttentionLogitsAreUnscaledDotProducts) {
   cpu::CpuBackend be(1);
   std::vector<double> q(1 * 2 * 4), k(1 * 3 * 4);

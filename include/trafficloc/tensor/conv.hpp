@@ -19,6 +19,12 @@ Tensor max_pool2x2(const Tensor& x);
 Tensor global_avg_pool(const Tensor& x);
 // Bilinear x2, half-pixel centres (align_corners = false), edges clamped.
 Tensor upsample_bilinear2x(const Tensor& x);
+// Bilinear x2 sampling the input at o / 2 (TF's legacy ResizeBilinear: align_corners = false,
+// half_pixel_centers = false), edges clamped.
+Tensor upsample_bilinear2x_asymmetric(const Tensor& x);
+// Zero padding of the last two dimensions (N,C,H,W) -> (N,C,top+H+bottom,left+W+right), e.g.
+// TF's asymmetric 'SAME' padding before a convolution.
+Tensor pad2d(const Tensor& x, int top, int bottom, int left, int right);
 // Concatenation along dimension 1 (channels); the other dimensions must agree.
 Tensor concat_channels(const std::vector<Tensor>& xs);
 

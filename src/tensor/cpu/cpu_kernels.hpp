@@ -34,8 +34,9 @@ class CpuKernels final : public detail::Kernels {
   void depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy, const Tensor& gx, const Tensor& gw, const ConvGeom& g) override;
   void max_pool2x2(const Tensor& x, const Tensor& y, const Tensor& idx, int64_t P, int64_t H, int64_t W) override;
   void max_pool2x2_backward(const Tensor& gy, const Tensor& idx, const Tensor& gx, int64_t P, int64_t H, int64_t W) override;
-  void upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W) override;
-  void upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t P, int64_t H, int64_t W) override;
+  void upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W, bool half_pixel) override;
+  void upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t P, int64_t H, int64_t W, bool half_pixel) override;
+  void pad2d(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W, int64_t Ho, int64_t Wo, int64_t top, int64_t left) override;
   void gather_rows(const Tensor& x, const Tensor& index, const Tensor& y, int64_t M, int64_t C) override;
   void gather_rows_backward(const Tensor& gy, const Tensor& offsets, const Tensor& positions, const Tensor& gx, int64_t R, int64_t C) override;
   void scatter_rows(bool max, const Tensor& x, const Tensor& offsets, const Tensor& members, const Tensor& y, const Tensor& argmax, int64_t G, int64_t C) override;

@@ -9,9 +9,11 @@
 namespace trafficloc::tensor::cpu {
 
 namespace {
-// Source coordinate of output index o for a x2 bilinear upsample with half-pixel centres.
-inline void upsample_source(int64_t o, int64_t n, int64_t& i0, int64_t& i1, double& w1) {
-  double s = (double(o) + 0.5) / 2.0 - 0.5;
+// Source coordinate of output index o for a x2 bilinear upsample, with half-pixel centres or
+// TF's legacy o / 2.
+inline void upsample_source(int64_t o, int64_t n, bool half_pixel, int64_t& i0, int64_t& i1,
+                            double& w1) {
+  double s = half_pixel ? (double(o) + 0.5) / 2.0 - 0.5 : double(o) / 2.0;
   if (s < 0) s = 0;
   i0 = std::min<int64_t>(static_cast<int64_t>(s), n - 1);
   i1 = std::min<int64_t>(i0 + 1, n - 1);
@@ -236,7 +238,8 @@ void CpuKernels::max_pool2x2_backward(const Tensor& gy, const Tensor& idx, const
   });
 }
 
-void CpuKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W) {
+void CpuKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W,
+                            bool half_pixel) {
   const int nt = threads_of(x);
   const int64_t Ho = 2 * H, Wo = 2 * W;
   real_dispatch(x, [&](auto tag_) {
@@ -248,11 +251,11 @@ void CpuKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t
       for (int64_t oy = 0; oy < Ho; ++oy) {
         int64_t y0, y1;
         double wy;
-        upsample_source(oy, H, y0, y1, wy);
+        upsample_source(oy, H, half_pixel, y0, y1, wy);
         for (int64_t ox = 0; ox < Wo; ++ox) {
           int64_t x0, x1;
           double wx;
-          upsample_source(ox, W, x0, x1, wx);
+          upsample_source(ox, W, half_pixel, x0, x1, wx);
           const T* img = px + p * H * W;
           const T top = img[y0 * W + x0] * T(1 - wx) + img[y0 * W + x1] * T(wx);
           const T bot = img[y1 * W + x0] * T(1 - wx) + img[y1 * W + x1] * T(wx);
@@ -263,7 +266,7 @@ void CpuKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t
 }
 
 void CpuKernels::upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t P, int64_t H,
-                                     int64_t W) {
+                                     int64_t W, bool half_pixel) {
   const int nt = threads_of(gy);
   const int64_t Ho = 2 * H, Wo = 2 * W;
   real_dispatch(gy, [&](auto tag_) {
@@ -279,13 +282,13 @@ void CpuKernels::upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t
           for (int64_t oy = std::max<int64_t>(0, 2 * y - 2); oy <= std::min(Ho - 1, 2 * y + 2); ++oy) {
             int64_t y0, y1;
             double wy;
-            upsample_source(oy, H, y0, y1, wy);
+            upsample_source(oy, H, half_pixel, y0, y1, wy);
             const double fy = (y0 == y ? 1 - wy : 0) + (y1 == y ? wy : 0);
             if (fy == 0) continue;
             for (int64_t ox = std::max<int64_t>(0, 2 * xx - 2); ox <= std::min(Wo - 1, 2 * xx + 2); ++ox) {
               int64_t x0, x1;
               double wx;
-              upsample_source(ox, W, x0, x1, wx);
+              upsample_source(ox, W, half_pixel, x0, x1, wx);
               const double fx = (x0 == xx ? 1 - wx : 0) + (x1 == xx ? wx : 0);
               if (fx == 0) continue;
               acc += T(fy * fx) * pg[(p * Ho + oy) * Wo + ox];
@@ -293,6 +296,32 @@ void CpuKernels::upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t
           }
           px[(p * H + y) * W + xx] = acc;
         }
+  });
+}
+
+void CpuKernels::pad2d(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W,
+                       int64_t Ho, int64_t Wo, int64_t top, int64_t left) {
+  const int nt = threads_of(x);
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* px = ptr<T>(x);
+    T* py = ptr<T>(y);
+    // Output columns [lo, hi) read input columns ox - left inside the image.
+    const int64_t lo = std::clamp<int64_t>(left, 0, Wo), hi = std::clamp<int64_t>(W + left, lo, Wo);
+#pragma omp parallel for num_threads(nt) if (P * Ho * Wo > (1 << 15))
+    for (int64_t p = 0; p < P; ++p)
+      for (int64_t oy = 0; oy < Ho; ++oy) {
+        T* row = py + (p * Ho + oy) * Wo;
+        const int64_t iy = oy - top;
+        if (iy < 0 || iy >= H) {
+          std::fill(row, row + Wo, T(0));
+          continue;
+        }
+        const T* src = px + (p * H + iy) * W - left;
+        std::fill(row, row + lo, T(0));
+        std::copy(src + lo, src + hi, row + lo);
+        std::fill(row + hi, row + Wo, T(0));
+      }
   });
 }
 

@@ -120,15 +120,24 @@ void VulkanKernels::max_pool2x2_backward(const Tensor& gy, const Tensor& idx, co
   run_1d(gy, "nn/max_pool2x2_backward", {rd(gy), rd(idx), wr(gx)}, p, P * H * W, 256);
 }
 
-void VulkanKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W) {
-  struct { uint32_t planes, H, W, x_off, y_off; } p{u32(P), u32(H), u32(W), off(x), off(y)};
+void VulkanKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W,
+                               bool half_pixel) {
+  struct { uint32_t planes, H, W, x_off, y_off, half_pixel; } p{u32(P), u32(H), u32(W), off(x), off(y), half_pixel};
   run_1d(x, "nn/upsample2x", {rd(x), wr(y)}, p, P * 4 * H * W, 256);
 }
 
 void VulkanKernels::upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t P, int64_t H,
-                                        int64_t W) {
-  struct { uint32_t planes, H, W, gy_off, gx_off; } p{u32(P), u32(H), u32(W), off(gy), off(gx)};
+                                        int64_t W, bool half_pixel) {
+  struct { uint32_t planes, H, W, gy_off, gx_off, half_pixel; } p{u32(P), u32(H), u32(W), off(gy), off(gx), half_pixel};
   run_1d(gy, "nn/upsample2x_backward", {rd(gy), wr(gx)}, p, P * H * W, 256);
+}
+
+void VulkanKernels::pad2d(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W,
+                          int64_t Ho, int64_t Wo, int64_t top, int64_t left) {
+  TL_CHECK(std::abs(top) < (int64_t(1) << 31) && std::abs(left) < (int64_t(1) << 31), "pad2d: offset too large");
+  struct { uint32_t planes, H, W, Ho, Wo; int32_t top, left; uint32_t x_off, y_off; } p{
+      u32(P), u32(H), u32(W), u32(Ho), u32(Wo), int32_t(top), int32_t(left), off(x), off(y)};
+  run_1d(x, "nn/pad2d", {rd(x), wr(y)}, p, P * Ho * Wo, 256);
 }
 
 }  // namespace trafficloc::tensor::vulkan
