@@ -1,0 +1,6 @@
+trafficloc_add_test(test_backbone
+  SOURCES test_mobilenet_import.cpp
+  LIBS trafficloc::backbone trafficloc::nn trafficloc::tensor trafficloc::cpu trafficloc::vk
+       nlohmann_json::nlohmann_json)
+# The committed model (models/centernet) and the TF.js reference are read from the source tree.
+target_compile_definitions(test_backbone PRIVATE TRAFFICLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
