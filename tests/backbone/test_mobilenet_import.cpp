@@ -164,6 +164,7 @@ TEST(MobileNetImport, ArchitectureAndParameters) {
                         "CenternetHead/centernet_wh_output/pointwise_weights", "CenternetHead/centernet_wh_output/biases"})
     head_only += g.weight(n).numel();
   EXPECT_EQ(g.weight_values(), 2015065);  // as the manifest lists
+  std::printf("parameters: %zu tensors, %lld values\n", names.size(), (long long)net.parameter_count());
   EXPECT_GT(net.parameter_count(), 1500000);
   EXPECT_LT(net.parameter_count() + head_only, g.weight_values());
   // Ordinary parameters: gradients reach the stem, and freezing stops them.
