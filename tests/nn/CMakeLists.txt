@@ -1,3 +1,6 @@
 trafficloc_add_test(test_nn
   SOURCES test_layers.cpp test_transformer_training.cpp
   LIBS trafficloc::nn trafficloc::tensor trafficloc::cpu trafficloc::vk Eigen3::Eigen)
+trafficloc_add_test(test_model_file
+  SOURCES test_model_file.cpp
+  LIBS trafficloc::nn trafficloc::tensor trafficloc::cpu)

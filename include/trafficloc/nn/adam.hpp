@@ -1,6 +1,7 @@
 #pragma once
 // Adam / AdamW over a list of parameters; the update runs as a kernel on the parameters'
 // backend, the learning rate (and its schedule, nn/schedule.hpp) lives on the host.
+#include <cstdint>
 #include <vector>
 
 #include "trafficloc/tensor/optim.hpp"
@@ -19,6 +20,15 @@ class Adam {
   void set_lr(float lr) { options_.lr = lr; }
   float lr() const { return options_.lr; }
   int64_t steps() const { return t_; }
+
+  // State for checkpoints: the parameters, first and second moments (one per parameter, in
+  // construction order) and the step count.
+  const std::vector<tensor::Tensor>& parameters() const { return params_; }
+  const std::vector<tensor::Tensor>& moments_m() const { return m_; }
+  const std::vector<tensor::Tensor>& moments_v() const { return v_; }
+  // Uploads saved moments in place (counts and sizes must match the parameters) and the step.
+  void restore(const std::vector<std::vector<float>>& m, const std::vector<std::vector<float>>& v,
+               int64_t t);
 
  private:
   std::vector<tensor::Tensor> params_, m_, v_;
