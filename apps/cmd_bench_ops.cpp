@@ -91,8 +91,8 @@ std::vector<Workload> workloads() {
   const double block = layer_flops(kQ, kK, kDim, hidden) + layer_flops(kK, kQ, kDim, hidden);
   auto fusion = [hidden](bool train) {
     return [hidden, train](Backend& be) {
-      auto img_layer = std::make_shared<nn::TransformerLayer>(be, kDim, kHeads, hidden, true, 10);
-      auto pts_layer = std::make_shared<nn::TransformerLayer>(be, kDim, kHeads, hidden, true, 50);
+      auto img_layer = std::make_shared<nn::TransformerLayer>(nn::Scope::root(be, 10), kDim, kHeads, hidden, true);
+      auto pts_layer = std::make_shared<nn::TransformerLayer>(nn::Scope::root(be, 50), kDim, kHeads, hidden, true);
       auto img = random_tensor(be, {1, kQ, kDim}, 5), pts = random_tensor(be, {1, kK, kDim}, 6);
       return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
         if (!train) {

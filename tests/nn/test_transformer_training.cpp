@@ -39,8 +39,8 @@ std::vector<float> train(Backend& be, bool use_arena) {
 
   Tensor x = Tensor::from_host(be, {B, L, C}, std::span<const float>(xv));
   Tensor ctx = Tensor::from_host(be, {B, Lc, C}, std::span<const float>(cv));
-  TransformerLayer l1(be, C, 2, 32, true, 11), l2(be, C, 2, 32, true, 51);
-  Linear head(be, C, C, 91);
+  TransformerLayer l1(Scope::root(be, 11), C, 2, 32, true), l2(Scope::root(be, 51), C, 2, 32, true);
+  Linear head(Scope::root(be, 91), C, C);
   std::vector<Tensor> params = l1.parameters();
   for (const auto& p : l2.parameters()) params.push_back(p);
   for (const auto& p : head.parameters()) params.push_back(p);
@@ -88,7 +88,7 @@ TEST(TransformerTraining, LossFallsTenfoldAndBackendsAgree) {
 
 TEST(TransformerTraining, ForwardAndBackwardRecordIntoOneSubmission) {
   vk::VulkanBackend be;
-  TransformerLayer layer(be, C, 2, 32, true, 3);
+  TransformerLayer layer(Scope::root(be, 3), C, 2, 32, true);
   std::vector<float> xv(B * L * C, 0.3f), cv(B * Lc * C, -0.1f);
   Tensor x = Tensor::from_host(be, {B, L, C}, std::span<const float>(xv));
   Tensor ctx = Tensor::from_host(be, {B, Lc, C}, std::span<const float>(cv));
