@@ -2,6 +2,7 @@
 trafficloc_add_module(io
   SOURCES
     image_io.cpp
+    image_resize.cpp
     dataset_format.cpp
     dataset.cpp
   PUBLIC_LIBS trafficloc::geometry Eigen3::Eigen

@@ -31,3 +31,12 @@ void write_depth_png(const std::string& path, const DepthMap& depth);
 DepthMap read_depth_png(const std::string& path);
 
 }  // namespace trafficloc
+
+namespace trafficloc {
+// The window [x0, x0 + w) x [y0, y0 + h) of an image resized to out_w x out_h (area averaging
+// when shrinking, bilinear when growing; pixel centres as in resize_intrinsics). Throws
+// trafficloc::Error when the window leaves the image.
+RgbImage crop_resize(const RgbImage& image, int x0, int y0, int w, int h, int out_w, int out_h);
+// The same window of a depth map, nearest neighbour (depths must not be blended across edges).
+DepthMap crop_resize(const DepthMap& depth, int x0, int y0, int w, int h, int out_w, int out_h);
+}  // namespace trafficloc

@@ -1,0 +1,57 @@
+#pragma once
+// The whole TrafficLoc network (paper Sec. 4): image and point encoders, positional encodings,
+// the Geometry-guided Feature Fusion, and the heads: in-frustum classifier, coarse cosine
+// similarity between every group and every patch, and fine similarity inside a w x w window of
+// the fine map. The image is encoded once and matched against any number of tiles.
+#include <Eigen/Core>
+#include <vector>
+
+#include "trafficloc/model/config.hpp"
+#include "trafficloc/model/fusion.hpp"
+#include "trafficloc/model/image_encoder.hpp"
+#include "trafficloc/model/point_encoder.hpp"
+
+namespace trafficloc {
+struct RgbImage;
+}
+
+namespace trafficloc::model {
+
+struct EncodedImage {
+  Tensor tokens;    // (1, patches, dim) with positional encodings
+  Tensor fine_map;  // (fine_channels, fine_h * fine_w), unit-length columns
+};
+
+struct TileOutput {
+  Tensor frustum_logits;  // (M, 1): group inside the camera frustum (and seen)
+  Tensor point_coarse;    // (M, dim), unit rows
+  Tensor image_coarse;    // (dim, patches), unit columns
+  Tensor similarity;      // (M, patches): cosine similarity of every group and patch
+  Tensor point_fine;      // (M, fine_channels), unit rows
+  Tensor logits_i2p, logits_p2i;  // raw cross-attention logits of the last block (training)
+};
+
+class TrafficLocNet : public nn::Module {
+ public:
+  TrafficLocNet(const nn::Scope& scope, const ModelConfig& config);
+  // image (1, 3, H, W) in [-1, 1] (image_tensor below).
+  EncodedImage encode_image(const Tensor& image) const;
+  TileOutput match_tile(const EncodedImage& image, const TileInput& tile, bool want_logits) const;
+  // Fine logits (rows.size(), w, w) of groups `rows` in the windows whose top-left fine-map
+  // cells are `top_left` (col, row), already divided by the fine temperature.
+  Tensor fine_logits(const EncodedImage& image, const TileOutput& tile, const std::vector<int32_t>& rows,
+                     const std::vector<Eigen::Vector2i>& top_left) const;
+
+  ModelConfig config;
+  ImageEncoder image_encoder;
+  PointEncoder point_encoder;
+  FeatureFusion fusion;
+  nn::Linear frustum_hidden, frustum_out;
+  nn::Linear point_coarse_head, image_coarse_head, point_fine_head;
+  Tensor patch_encoding;  // (patches, dim) constant
+};
+
+// The network's input tensor from an RGB image of exactly the configured size.
+Tensor image_tensor(Backend& backend, const RgbImage& image);
+
+}  // namespace trafficloc::model

@@ -1,0 +1,92 @@
+#include "trafficloc/model/trafficloc_net.hpp"
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/io/image.hpp"
+#include "trafficloc/model/positional_encoding.hpp"
+#include "trafficloc/tensor/ops.hpp"
+
+namespace trafficloc::model {
+
+using namespace tensor;
+
+TrafficLocNet::TrafficLocNet(const nn::Scope& s, const ModelConfig& c)
+    : Module(s), config((validate(c), c)), image_encoder(child("image_encoder"), c),
+      point_encoder(child("point_encoder"), c), fusion(child("fusion"), c),
+      frustum_hidden(child("frustum_hidden"), c.dim, c.dim / 2), frustum_out(child("frustum_out"), c.dim / 2, 1),
+      point_coarse_head(child("point_coarse_head"), c.dim, c.dim),
+      image_coarse_head(child("image_coarse_head"), c.dim, c.dim, false),
+      point_fine_head(child("point_fine_head"), c.dim + c.point_channels, c.fine_channels) {
+  const std::vector<float> pe = patch_positional_encoding(c.grid_cols(), c.grid_rows(), c.dim);
+  buffer(patch_encoding, "patch_encoding", Tensor::from_host(backend(), {c.patches(), c.dim}, std::span<const float>(pe)));
+}
+
+EncodedImage TrafficLocNet::encode_image(const Tensor& image) const {
+  const ImageFeatures f = image_encoder(image);
+  EncodedImage e;
+  e.tokens = reshape(add(f.patches, patch_encoding), {1, config.patches(), config.dim});
+  const Tensor& fm = f.fine_map;
+  e.fine_map = l2_normalize(reshape(fm, {fm.dim(1), fm.dim(2) * fm.dim(3)}), 0);
+  return e;
+}
+
+namespace {
+// Rows of (R, C) tensors side by side: (R, Ca + Cb).
+Tensor concat_columns(const Tensor& a, const Tensor& b) {
+  const Tensor c = concat_channels({reshape(a, {a.dim(0), a.dim(1), 1, 1}), reshape(b, {b.dim(0), b.dim(1), 1, 1})});
+  return reshape(c, {a.dim(0), a.dim(1) + b.dim(1)});
+}
+}  // namespace
+
+TileOutput TrafficLocNet::match_tile(const EncodedImage& image, const TileInput& tile, bool want_logits) const {
+  const PointFeatures pf = point_encoder(tile);
+  const int64_t m = pf.groups.dim(0);
+  const std::vector<float> pe = point_positional_encoding(tile.groups.centres, config.dim);
+  const Tensor points = add(pf.groups, Tensor::from_host(backend(), {m, config.dim}, std::span<const float>(pe)));
+  const FusedFeatures fused = fusion(image.tokens, reshape(points, {1, m, config.dim}), want_logits);
+  const Tensor pts = reshape(fused.points, {m, config.dim});
+  const Tensor img = reshape(fused.image, {config.patches(), config.dim});
+  TileOutput out;
+  out.frustum_logits = frustum_out(gelu(frustum_hidden(pts)));
+  out.point_coarse = l2_normalize(point_coarse_head(pts), 1);
+  // (dim, patches) = W img^T: the GEMM reads the tokens transposed.
+  out.image_coarse = l2_normalize(matmul(image_coarse_head.weight, img, false, true), 0);
+  out.similarity = matmul(out.point_coarse, out.image_coarse);
+  std::vector<int32_t> centre_rows(tile.groups.centre_indices.begin(), tile.groups.centre_indices.end());
+  out.point_fine = l2_normalize(point_fine_head(concat_columns(pts, gather_rows(pf.points, centre_rows))), 1);
+  out.logits_i2p = fused.logits_i2p;
+  out.logits_p2i = fused.logits_p2i;
+  return out;
+}
+
+Tensor TrafficLocNet::fine_logits(const EncodedImage& image, const TileOutput& tile,
+                                  const std::vector<int32_t>& rows,
+                                  const std::vector<Eigen::Vector2i>& top_left) const {
+  TL_CHECK(rows.size() == top_left.size() && !rows.empty(), "fine matching: one window per group");
+  const int w = config.window, fw = config.fine_width(), fh = config.fine_height();
+  const int64_t cells = int64_t(fw) * fh, k = int64_t(rows.size());
+  // Similarity of each chosen group to the whole fine map (cheap: K x C' x cells), then the
+  // window's cells gathered from it.
+  const Tensor full = matmul(gather_rows(tile.point_fine, rows), image.fine_map);
+  std::vector<int32_t> cell_rows(std::size_t(k) * w * w);
+  for (int64_t i = 0; i < k; ++i) {
+    const Eigen::Vector2i& tl = top_left[std::size_t(i)];
+    TL_CHECK(tl.x() >= 0 && tl.y() >= 0 && tl.x() + w <= fw && tl.y() + w <= fh, "fine matching: window outside the map");
+    for (int r = 0; r < w; ++r)
+      for (int c = 0; c < w; ++c)
+        cell_rows[(std::size_t(i) * w + r) * w + c] = int32_t(i * cells + int64_t(tl.y() + r) * fw + tl.x() + c);
+  }
+  const Tensor windows = gather_rows(reshape(full, {k * cells, 1}), cell_rows);
+  return scale(reshape(windows, {k, w, w}), 1.f / config.fine_temperature);
+}
+
+Tensor image_tensor(Backend& backend, const RgbImage& image) {
+  const int h = image.height, w = image.width;
+  std::vector<float> v(std::size_t(3) * h * w);
+  for (int c = 0; c < 3; ++c)
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        v[(std::size_t(c) * h + y) * w + x] = image.at(x, y)[c] * (2.f / 255.f) - 1.f;
+  return Tensor::from_host(backend, {1, 3, h, w}, std::span<const float>(v));
+}
+
+}  // namespace trafficloc::model

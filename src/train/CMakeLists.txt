@@ -1,0 +1,4 @@
+# Training: host losses with analytic gradients, sample preparation, the step, the trainer.
+trafficloc_add_module(train
+  SOURCES losses.cpp training_sample.cpp train_step.cpp
+  PUBLIC_LIBS trafficloc::model trafficloc::io trafficloc::geometry Eigen3::Eigen)

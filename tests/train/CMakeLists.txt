@@ -1,0 +1,3 @@
+trafficloc_add_test(test_train
+  SOURCES train_fixture.cpp test_overfit.cpp
+  LIBS trafficloc::train trafficloc::sim trafficloc::cpu trafficloc::vk)

@@ -1,0 +1,43 @@
+#include "train_fixture.hpp"
+
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "trafficloc/sim/dataset_generator.hpp"
+
+namespace trafficloc::test {
+
+const std::string& small_dataset() {
+  static const std::string root = [] {
+    const auto dir = std::filesystem::temp_directory_path() / ("trafficloc_train_" + std::to_string(::getpid()));
+    std::filesystem::remove_all(dir);
+    sim::GeneratorSettings s = sim::preset_settings("small", 3);
+    sim::GenerateOptions o;
+    o.only = {"old_town_02", "old_town_01"};
+    sim::generate_dataset(dir.string(), s, o);
+    return dir.string();
+  }();
+  return root;
+}
+
+model::ModelConfig tiny_config() {
+  model::ModelConfig c;
+  c.preset = "tiny";
+  c.image_width = 256;
+  c.image_height = 144;
+  const int ch[4] = {8, 16, 32, 64};
+  for (int i = 0; i < 4; ++i) c.encoder_channels[i] = ch[i];
+  c.fine_channels = 16;
+  c.points = 2048;
+  c.groups = 128;
+  c.knn = 8;
+  c.point_channels = 32;
+  c.local_layers = 1;
+  c.dim = 64;
+  c.heads = 2;
+  c.fusion_blocks = 1;
+  return c;
+}
+
+}  // namespace trafficloc::test
