@@ -11,6 +11,7 @@ ModelConfig model_preset(const std::string& name) {
   if (name == "edge") return c;
   TL_CHECK(name == "paper", "unknown model preset '" << name << "' (edge or paper)");
   c.preset = "paper";
+  c.backbone = "scratch";  // the pretrained backbone's fine map is at 1/4, the paper's at 1/2
   const int channels[4] = {64, 128, 256, 256};
   for (int i = 0; i < 4; ++i) c.encoder_channels[i] = channels[i];
   c.fine_stride = 2;
@@ -46,13 +47,15 @@ void validate(const ModelConfig& c) {
   positive(c.fusion_blocks, "fusion_blocks");
   positive(c.mlp_ratio, "mlp_ratio");
   TL_CHECK(c.coarse_temperature > 0 && c.fine_temperature > 0, "model config: temperatures must be positive");
-  TL_CHECK(c.backbone == "scratch", "model config: unknown backbone '" << c.backbone << "'");
+  TL_CHECK(c.backbone == "scratch" || c.backbone == "mobilenet",
+           "model config: unknown backbone '" << c.backbone << "' (mobilenet or scratch)");
+  TL_CHECK(c.backbone == "scratch" || c.fine_stride == 4, "model config: the mobilenet backbone needs fine_stride 4");
 }
 
 std::string to_json(const ModelConfig& c) {
   nlohmann::json j = {
       {"preset", c.preset}, {"image_width", c.image_width}, {"image_height", c.image_height},
-      {"patch_stride", c.patch_stride}, {"backbone", c.backbone},
+      {"patch_stride", c.patch_stride}, {"backbone", c.backbone}, {"freeze_backbone", c.freeze_backbone},
       {"encoder_channels", {c.encoder_channels[0], c.encoder_channels[1], c.encoder_channels[2], c.encoder_channels[3]}},
       {"fine_stride", c.fine_stride}, {"fine_channels", c.fine_channels}, {"window", c.window},
       {"points", c.points}, {"groups", c.groups}, {"knn", c.knn},
@@ -76,6 +79,7 @@ ModelConfig model_config_from_json(const std::string& text) {
     c.image_height = j.at("image_height").get<int>();
     c.patch_stride = j.at("patch_stride").get<int>();
     c.backbone = j.at("backbone").get<std::string>();
+    c.freeze_backbone = j.at("freeze_backbone").get<bool>();
     const auto ch = j.at("encoder_channels").get<std::vector<int>>();
     TL_CHECK(ch.size() == 4, "model config: encoder_channels needs 4 values");
     for (int i = 0; i < 4; ++i) c.encoder_channels[i] = ch[i];

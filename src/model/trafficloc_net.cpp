@@ -10,7 +10,7 @@ namespace trafficloc::model {
 using namespace tensor;
 
 TrafficLocNet::TrafficLocNet(const nn::Scope& s, const ModelConfig& c)
-    : Module(s), config((validate(c), c)), image_encoder(child("image_encoder"), c),
+    : Module(s), config((validate(c), c)), image_encoder(make_image_encoder(child("image_encoder"), c)),
       point_encoder(child("point_encoder"), c), fusion(child("fusion"), c),
       frustum_hidden(child("frustum_hidden"), c.dim, c.dim / 2), frustum_out(child("frustum_out"), c.dim / 2, 1),
       point_coarse_head(child("point_coarse_head"), c.dim, c.dim),
@@ -21,7 +21,7 @@ TrafficLocNet::TrafficLocNet(const nn::Scope& s, const ModelConfig& c)
 }
 
 EncodedImage TrafficLocNet::encode_image(const Tensor& image) const {
-  const ImageFeatures f = image_encoder(image);
+  const ImageFeatures f = (*image_encoder)(image);
   EncodedImage e;
   e.tokens = reshape(add(f.patches, patch_encoding), {1, config.patches(), config.dim});
   const Tensor& fm = f.fine_map;
@@ -85,7 +85,7 @@ Tensor image_tensor(Backend& backend, const RgbImage& image) {
   for (int c = 0; c < 3; ++c)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
-        v[(std::size_t(c) * h + y) * w + x] = image.at(x, y)[c] * (2.f / 255.f) - 1.f;
+        v[(std::size_t(c) * h + y) * w + x] = image.at(x, y)[c];
   return Tensor::from_host(backend, {1, 3, h, w}, std::span<const float>(v));
 }
 

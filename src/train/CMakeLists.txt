@@ -1,4 +1,5 @@
 # Training: host losses with analytic gradients, sample preparation, the step, the trainer.
 trafficloc_add_module(train
-  SOURCES losses.cpp training_sample.cpp train_step.cpp
-  PUBLIC_LIBS trafficloc::model trafficloc::io trafficloc::geometry Eigen3::Eigen)
+  SOURCES losses.cpp training_sample.cpp train_step.cpp trainer.cpp
+  PUBLIC_LIBS trafficloc::model trafficloc::io trafficloc::geometry Eigen3::Eigen
+  PRIVATE_LIBS nlohmann_json::nlohmann_json)

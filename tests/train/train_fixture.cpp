@@ -24,6 +24,7 @@ const std::string& small_dataset() {
 model::ModelConfig tiny_config() {
   model::ModelConfig c;
   c.preset = "tiny";
+  c.backbone = "scratch";
   c.image_width = 256;
   c.image_height = 144;
   const int ch[4] = {8, 16, 32, 64};

@@ -11,8 +11,11 @@ struct ModelConfig {
   std::string preset = "edge";
   int image_width = 512, image_height = 288;
   int patch_stride = 16;            // coarse image patches (the encoder's 1/16 map)
-  std::string backbone = "scratch";  // "scratch": a small ResNet-style encoder trained here
-  int encoder_channels[4] = {16, 32, 64, 128};  // at strides 2, 4, 8, 16
+  // "mobilenet": the pretrained MobileNetV3 CenterNet (models/centernet); "scratch": a small
+  // ResNet-style encoder trained here (encoder_channels at strides 2, 4, 8, 16).
+  std::string backbone = "mobilenet";
+  bool freeze_backbone = true;
+  int encoder_channels[4] = {16, 32, 64, 128};
   int fine_stride = 4;     // fine image features at 1/fine_stride of the input
   int fine_channels = 32;  // C'
   int window = 8;          // fine window side w, in fine-map cells

@@ -1,10 +1,13 @@
 #pragma once
-// The image branch before the fusion: a small ResNet-style encoder (trained from scratch) whose
-// 1/16 map gives the coarse patch tokens and whose U-Net style upsampling path gives the fine
-// feature map at 1/fine_stride.
+// The image branch before the fusion: coarse patch tokens at 1/16 and a fine feature map at
+// 1/fine_stride. Two encoders: the pretrained MobileNetV3 CenterNet (backbone/, frozen by
+// default: its 1/16 and upsampled 1/32 maps give the tokens, its head's 1/4 map the fine
+// features) and a small ResNet-style encoder trained from scratch (the backbone ablation) with
+// a U-Net style upsampling path.
 #include <memory>
 #include <vector>
 
+#include "trafficloc/backbone/mobilenet_backbone.hpp"
 #include "trafficloc/model/config.hpp"
 #include "trafficloc/nn/layers.hpp"
 
@@ -36,9 +39,21 @@ struct ImageFeatures {
 
 class ImageEncoder : public nn::Module {
  public:
-  ImageEncoder(const nn::Scope& scope, const ModelConfig& config);
-  // image (1, 3, H, W), values normalised to [-1, 1].
-  ImageFeatures operator()(const Tensor& image) const;
+  using Module::Module;
+  // image (1, 3, H, W), RGB values 0-255.
+  virtual ImageFeatures operator()(const Tensor& image) const = 0;
+};
+
+// The encoder a config names (backbone "mobilenet" or "scratch").
+std::unique_ptr<ImageEncoder> make_image_encoder(const nn::Scope& scope, const ModelConfig& config);
+// Where the pretrained backbone's files are: $TRAFFICLOC_BACKBONE_DIR, else models/centernet
+// next to the executable's parent folder, else the source tree's. Throws if none exists.
+std::string backbone_directory();
+
+class ScratchImageEncoder : public ImageEncoder {
+ public:
+  ScratchImageEncoder(const nn::Scope& scope, const ModelConfig& config);
+  ImageFeatures operator()(const Tensor& image) const override;
 
   ModelConfig config;
   std::vector<std::unique_ptr<EncoderStage>> stages;  // strides 2, 4, 8, 16
@@ -46,6 +61,17 @@ class ImageEncoder : public nn::Module {
   std::vector<std::unique_ptr<nn::Conv2d>> lateral;   // 1x1 convs of the skip maps
   std::vector<std::unique_ptr<nn::Conv2d>> reduce;    // 1x1 convs before each upsampling
   nn::Conv2d fine_head;                               // 3x3 conv to fine_channels
+  Tensor minus_one;                                   // (W) of -1: 0-255 -> [-1, 1]
+};
+
+class PretrainedImageEncoder : public ImageEncoder {
+ public:
+  PretrainedImageEncoder(const nn::Scope& scope, const ModelConfig& config, const std::string& backbone_dir);
+  ImageFeatures operator()(const Tensor& image) const override;
+  ModelConfig config;
+  backbone::MobileNetV3Backbone backbone;
+  nn::Linear to_tokens;  // per patch: [1/16, upsampled 1/32] channels -> dim
+  nn::Conv2d fine_head;  // 3x3 conv of the 1/4 map to fine_channels
 };
 
 }  // namespace trafficloc::model

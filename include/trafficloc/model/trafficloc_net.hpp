@@ -34,7 +34,7 @@ struct TileOutput {
 class TrafficLocNet : public nn::Module {
  public:
   TrafficLocNet(const nn::Scope& scope, const ModelConfig& config);
-  // image (1, 3, H, W) in [-1, 1] (image_tensor below).
+  // image (1, 3, H, W), RGB 0-255 (image_tensor below).
   EncodedImage encode_image(const Tensor& image) const;
   TileOutput match_tile(const EncodedImage& image, const TileInput& tile, bool want_logits) const;
   // Fine logits (rows.size(), w, w) of groups `rows` in the windows whose top-left fine-map
@@ -43,7 +43,7 @@ class TrafficLocNet : public nn::Module {
                      const std::vector<Eigen::Vector2i>& top_left) const;
 
   ModelConfig config;
-  ImageEncoder image_encoder;
+  std::unique_ptr<ImageEncoder> image_encoder;
   PointEncoder point_encoder;
   FeatureFusion fusion;
   nn::Linear frustum_hidden, frustum_out;

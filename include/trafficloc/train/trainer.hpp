@@ -1,0 +1,59 @@
+#pragma once
+// The training loop behind `trafficloc train`: image-tile pairs as in the paper (each epoch,
+// B images per tile drawn from the tile's associated train images), Adam with the paper's
+// step-decay schedule, a progress line, a CSV log, checkpoints that resume exactly (last.ckpt),
+// and a weights file per epoch. Validation images (a fixed share of each train intersection's
+// capture positions) are never trained on.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "trafficloc/model/config.hpp"
+#include "trafficloc/train/train_step.hpp"
+
+namespace trafficloc::train {
+
+struct TrainOptions {
+  std::string data;  // dataset root
+  std::string out;   // run folder
+  model::ModelConfig model;
+  LossSwitches losses;
+  SampleOptions sampling;
+  int epochs = 25;
+  int images_per_tile = 8;        // B
+  int max_intersections = -1;     // use only the first n train intersections (-1: all)
+  float lr = 5e-4f;
+  int lr_halve_every = 5;         // epochs
+  double weight_decay = 0.0;
+  int checkpoint_every = 200;     // steps
+  double max_minutes = -1;        // stop (with a checkpoint) after this long; -1: no limit
+  int validation_every_groups = 8;  // capture groups g with g % this == 0 are validation
+  bool resume = false;
+  std::uint64_t seed = 1;
+  bool quiet = false;
+};
+
+struct Pair {
+  int intersection = 0;  // index into the trainer's intersection list
+  int tile = 0;          // index into the record's tiles
+  int image = 0;         // index into the record's images
+};
+
+struct TrainReport {
+  std::int64_t steps = 0;
+  int epochs_done = 0;
+  double seconds = 0;
+  double samples_per_second = 0;
+  bool finished = false;  // all epochs done (false: stopped by the time budget)
+};
+
+// Throws trafficloc::Error for a missing dataset, an out folder that holds another run (without
+// resume) or a checkpoint that does not fit.
+TrainReport train(const TrainOptions& options, Backend& backend);
+
+// The training pairs of one epoch, shuffled (exposed for tests).
+std::vector<Pair> epoch_pairs(const std::vector<std::vector<std::vector<int>>>& images_of_tile, int images_per_tile,
+                              std::uint64_t seed, int epoch);
+
+}  // namespace trafficloc::train

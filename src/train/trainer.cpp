@@ -1,0 +1,217 @@
+#include "trafficloc/train/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/io/dataset.hpp"
+#include "trafficloc/nn/adam.hpp"
+#include "trafficloc/nn/checkpoint.hpp"
+#include "trafficloc/nn/model_file.hpp"
+#include "trafficloc/nn/schedule.hpp"
+#include "trafficloc/tensor/ops.hpp"
+
+namespace trafficloc::train {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+std::vector<Pair> epoch_pairs(const std::vector<std::vector<std::vector<int>>>& images_of_tile, int images_per_tile,
+                              std::uint64_t seed, int epoch) {
+  std::mt19937_64 rng(seed * 1000003ull + std::uint64_t(epoch));
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < images_of_tile.size(); ++i)
+    for (std::size_t t = 0; t < images_of_tile[i].size(); ++t) {
+      std::vector<int> imgs = images_of_tile[i][t];
+      std::shuffle(imgs.begin(), imgs.end(), rng);
+      for (int k = 0; k < std::min<int>(images_per_tile, int(imgs.size())); ++k)
+        pairs.push_back({int(i), int(t), imgs[k]});
+    }
+  std::shuffle(pairs.begin(), pairs.end(), rng);
+  return pairs;
+}
+
+namespace {
+
+struct Scene {
+  io::IntersectionRecord record;
+  PointCloud map;
+  std::vector<Tile> tiles;  // matching record.tiles
+};
+
+json losses_json(const StepLosses& l) {
+  return {{"gal", l.gal}, {"frustum", l.frustum}, {"coarse", l.coarse}, {"dta", l.dta},
+          {"fine_ce", l.fine_ce}, {"fine_l2", l.fine_l2}};
+}
+
+std::string options_json(const TrainOptions& o) {
+  const LossSwitches& s = o.losses;
+  return json{{"data", o.data}, {"epochs", o.epochs}, {"images_per_tile", o.images_per_tile},
+              {"max_intersections", o.max_intersections}, {"lr", o.lr}, {"lr_halve_every", o.lr_halve_every},
+              {"weight_decay", o.weight_decay}, {"seed", o.seed}, {"validation_every_groups", o.validation_every_groups},
+              {"augment", o.sampling.augment}, {"min_crop_scale", o.sampling.min_crop_scale},
+              {"losses", {{"gal", s.gal}, {"gal_variant", s.gal_variant == GalVariant::bce ? "bce" : "l1"},
+                          {"frustum", s.frustum}, {"icl", s.icl}, {"dta", s.dta}, {"fine", s.fine}, {"pairs", s.pairs}}}}
+      .dump();
+}
+
+}  // namespace
+
+TrainReport train(const TrainOptions& o, Backend& be) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  io::Dataset data(o.data);
+  const auto split = data.index().splits.find("train");
+  TL_CHECK(split != data.index().splits.end() && !split->second.empty(), "train: dataset " << o.data << " has no train split");
+  std::vector<std::string> names = split->second;
+  if (o.max_intersections > 0 && int(names.size()) > o.max_intersections) names.resize(std::size_t(o.max_intersections));
+
+  // Maps and tiles stay in memory: every step needs one, loading a map takes longer than a step.
+  std::vector<Scene> scenes;
+  std::vector<std::vector<std::vector<int>>> images_of_tile;
+  std::size_t train_images = 0;
+  for (const std::string& name : names) {
+    // A dataset generated in part (synth --only) lists intersections it does not hold yet.
+    if (!fs::exists(fs::path(data.folder(name)) / "intersection.json")) continue;
+    Scene sc;
+    sc.record = data.intersection(name);
+    sc.map = data.map(sc.record);
+    const std::vector<Tile> tiles = make_tiles(sc.map);
+    std::vector<std::vector<int>> per_tile;
+    for (const io::TileRecord& tr : sc.record.tiles) {
+      const Tile* match = nullptr;
+      for (const Tile& t : tiles)
+        if ((t.min_corner - tr.min_corner).norm() < 1e-3f) match = &t;
+      if (!match) continue;
+      std::vector<int> imgs;
+      for (int i : tr.images) {
+        const io::ImageRecord& ir = sc.record.images[std::size_t(i)];
+        if (ir.split == "train" && ir.capture_group % o.validation_every_groups != 0) imgs.push_back(i);
+      }
+      if (imgs.empty()) continue;
+      sc.tiles.push_back(*match);
+      per_tile.push_back(std::move(imgs));
+      train_images += per_tile.back().size();
+    }
+    scenes.push_back(std::move(sc));
+    images_of_tile.push_back(std::move(per_tile));
+  }
+
+  TL_CHECK(!scenes.empty(), "train: no train intersection of " << o.data << " has been generated");
+  fs::create_directories(o.out);
+  const fs::path ckpt = fs::path(o.out) / "last.ckpt";
+  TL_CHECK(o.resume || !fs::exists(ckpt), "train: " << o.out << " already holds a run (use --resume to continue it)");
+  model::TrafficLocNet net(nn::Scope::root(be, o.seed), o.model);
+  nn::AdamOptions ao;
+  ao.lr = o.lr;
+  ao.weight_decay = float(o.weight_decay);
+  ao.decoupled = o.weight_decay > 0;
+  nn::Adam adam(net.parameters(), ao);
+  int epoch = 0;
+  std::int64_t step = 0, index_in_epoch = 0;
+  const std::string config_json = model::to_json(o.model), train_json = options_json(o);
+  if (o.resume && fs::exists(ckpt)) {
+    const json st = json::parse(nn::load_checkpoint(ckpt.string(), net, adam));
+    epoch = st.at("epoch").get<int>();
+    step = st.at("step").get<std::int64_t>();
+    index_in_epoch = st.at("index_in_epoch").get<std::int64_t>();
+    if (!o.quiet) std::printf("train: resumed %s at epoch %d, step %lld\n", ckpt.c_str(), epoch, (long long)step);
+  }
+  auto save = [&]() {
+    const json st = {{"epoch", epoch}, {"step", step}, {"index_in_epoch", index_in_epoch},
+                     {"training", json::parse(train_json)}};
+    nn::save_checkpoint(ckpt.string(), net, adam, config_json, st.dump());
+  };
+  std::ofstream log(fs::path(o.out) / "log.csv", std::ios::app);
+  if (log.tellp() == 0) log << "step,epoch,lr,total,gal,frustum,coarse,dta,fine_ce,fine_l2,visible,pairs,samples_per_s\n";
+  if (!o.quiet)
+    std::printf("train: %zu intersections, %zu train images, %lld parameters (%lld trainable), backend %s\n",
+                scenes.size(), train_images, (long long)net.parameter_count(),
+                [&] { long long n = 0; for (const auto& p : net.parameters()) n += p.numel(); return n; }(),
+                be.name().c_str());
+
+  TrainReport report;
+  tensor::Arena arena(be);
+  const auto run_start = clock::now();
+  std::int64_t steps_this_run = 0;
+  StepLosses avg;
+  int avg_n = 0;
+  for (; epoch < o.epochs; ++epoch, index_in_epoch = 0) {
+    const std::vector<Pair> pairs = epoch_pairs(images_of_tile, o.images_per_tile, o.seed, epoch);
+    adam.set_lr(nn::step_decay_lr(o.lr, epoch, o.lr_halve_every, 0.5f));
+    for (; index_in_epoch < std::int64_t(pairs.size()); ++index_in_epoch) {
+      const Pair& pr = pairs[std::size_t(index_in_epoch)];
+      const Scene& sc = scenes[std::size_t(pr.intersection)];
+      const io::ImageRecord& ir = sc.record.images[std::size_t(pr.image)];
+      const std::uint64_t sample_seed = o.seed * 0x9E3779B97F4A7C15ull + std::uint64_t(step);
+      const RgbImage image = data.image(sc.record, std::size_t(pr.image));
+      DepthMap depth;
+      if (!ir.depth.empty()) depth = data.depth(sc.record, std::size_t(pr.image));
+      const TrainingSample s = make_training_sample(o.model, image, ir.depth.empty() ? nullptr : &depth, ir.K,
+                                                    ir.T_cam_world, sc.map, sc.tiles[std::size_t(pr.tile)], o.sampling,
+                                                    sample_seed);
+      std::mt19937_64 rng(sample_seed ^ 0x5bd1e995ull);
+      adam.zero_grad();
+      const StepLosses l = train_step(net, s, o.losses, rng);
+      adam.step();
+      ++step;
+      ++steps_this_run;
+      const double elapsed = std::chrono::duration<double>(clock::now() - run_start).count();
+      const double rate = steps_this_run / std::max(elapsed, 1e-9);
+      avg.gal += l.gal, avg.frustum += l.frustum, avg.coarse += l.coarse, avg.dta += l.dta;
+      avg.fine_ce += l.fine_ce, avg.fine_l2 += l.fine_l2, avg.visible += l.visible, avg.pairs += l.pairs;
+      ++avg_n;
+      if (step % 20 == 0) {
+        const double n = avg_n;
+        log << step << ',' << epoch << ',' << adam.lr() << ',' << avg.total() / n << ',' << avg.gal / n << ','
+            << avg.frustum / n << ',' << avg.coarse / n << ',' << avg.dta / n << ',' << avg.fine_ce / n << ','
+            << avg.fine_l2 / n << ',' << avg.visible / n << ',' << avg.pairs / n << ',' << rate << '\n';
+        log.flush();
+        if (!o.quiet) {
+          const double left = double(pairs.size() - index_in_epoch) + double(o.epochs - epoch - 1) * double(pairs.size());
+          std::printf("epoch %d/%d  step %lld  [%lld/%zu]  loss %.3f (gal %.3f frus %.3f icl %.3f dta %.3f fce %.3f fl2 %.3f)"
+                      "  %.2f samples/s  eta %.0f min\n",
+                      epoch + 1, o.epochs, (long long)step, (long long)index_in_epoch + 1, pairs.size(), avg.total() / n,
+                      avg.gal / n, avg.frustum / n, avg.coarse / n, avg.dta / n, avg.fine_ce / n, avg.fine_l2 / n, rate,
+                      left / rate / 60);
+          std::fflush(stdout);
+        }
+        avg = {};
+        avg_n = 0;
+      }
+      const bool out_of_time = o.max_minutes > 0 && elapsed > o.max_minutes * 60;
+      if (step % o.checkpoint_every == 0 || out_of_time) {
+        ++index_in_epoch;
+        save();
+        --index_in_epoch;
+      }
+      if (out_of_time) {
+        report.steps = step;
+        report.epochs_done = epoch;
+        report.seconds = std::chrono::duration<double>(clock::now() - t0).count();
+        report.samples_per_second = rate;
+        return report;
+      }
+    }
+    // End of an epoch: a checkpoint positioned at the next epoch and this epoch's weights.
+    ++epoch;
+    index_in_epoch = 0;
+    save();
+    nn::ModelFileContents w{"weights", config_json, nn::snapshot(net), ""};
+    nn::write_model_file((fs::path(o.out) / ("epoch_" + std::to_string(epoch) + ".model")).string(), w, nn::Storage::f32);
+    --epoch;
+  }
+  report.steps = step;
+  report.epochs_done = o.epochs;
+  report.finished = true;
+  report.seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  report.samples_per_second = steps_this_run / std::max(1e-9, std::chrono::duration<double>(clock::now() - run_start).count());
+  return report;
+}
+
+}  // namespace trafficloc::train
