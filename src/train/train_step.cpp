@@ -1,6 +1,9 @@
 #include "trafficloc/train/train_step.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <set>
 
@@ -31,6 +34,7 @@ StepLosses train_step(const model::TrafficLocNet& net, const TrainingSample& s, 
   const model::ModelConfig& c = net.config;
   Backend& be = net.backend();
   StepLosses out;
+  const auto tf = std::chrono::steady_clock::now();
   const model::EncodedImage enc = net.encode_image(model::image_tensor(be, s.image));
   const model::TileOutput t = net.match_tile(enc, s.tile, sw.gal);
   const int m = int(s.centres_tile.size()), p = c.patches();
@@ -126,7 +130,14 @@ StepLosses train_step(const model::TrafficLocNet& net, const TrainingSample& s, 
     }
   }
   TL_CHECK(!seeds.empty(), "train step: every loss is switched off");
+  static const bool timing = std::getenv("TRAFFICLOC_STEP_TIMING") != nullptr;
+  const auto tb = std::chrono::steady_clock::now();
   backward(seeds);
+  be.finish();
+  if (timing)
+    std::fprintf(stderr, "step: forward+losses %.1f ms, backward %.1f ms\n",
+                 std::chrono::duration<double, std::milli>(tb - tf).count(),
+                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tb).count());
   return out;
 }
 

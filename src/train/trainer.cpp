@@ -12,7 +12,7 @@
 #include "trafficloc/io/dataset.hpp"
 #include "trafficloc/nn/adam.hpp"
 #include "trafficloc/nn/checkpoint.hpp"
-#include "trafficloc/nn/model_file.hpp"
+#include "trafficloc/model/model_loading.hpp"
 #include "trafficloc/nn/schedule.hpp"
 #include "trafficloc/tensor/ops.hpp"
 
@@ -202,8 +202,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     ++epoch;
     index_in_epoch = 0;
     save();
-    nn::ModelFileContents w{"weights", config_json, nn::snapshot(net), ""};
-    nn::write_model_file((fs::path(o.out) / ("epoch_" + std::to_string(epoch) + ".model")).string(), w, nn::Storage::f32);
+    model::save_model(net, (fs::path(o.out) / ("epoch_" + std::to_string(epoch) + ".model")).string(), false);
     --epoch;
   }
   report.steps = step;

@@ -1,0 +1,103 @@
+// `trafficloc eval`: the paper's Table 1 of the localization path over dataset splits.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "args.hpp"
+#include "backend_choice.hpp"
+#include "bench_util.hpp"
+#include "command.hpp"
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/localize/evaluation.hpp"
+#include "trafficloc/model/model_loading.hpp"
+#include "trafficloc/pose/results_table.hpp"
+
+namespace trafficloc::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run_eval(const Args& args) {
+  ArgParser p(
+      "trafficloc eval --data DIR --split T1-T7|T1-T7_hard|T10|val|all [--model FILE] [--focal gt|estimated] [options]\n"
+      "Localizes every image of a split without ground truth, then compares with the ground truth: median\n"
+      "RRE (the paper's Euler sum and the geodesic angle), median RTE, RR (RRE < 10 deg and RTE < 5 m), means,\n"
+      "runtime per image, and how well the verdict flags failures. 'val' is the held-out images of the train\n"
+      "intersections (for choosing models; the test splits are for reporting).",
+      {{"data", "dataset folder", true, ""},
+       {"split", "T1-T7, T1-T7_hard, T10, val, all (the three test splits) or another split of the dataset", true, "all"},
+       {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
+       {"focal", "gt (the images' intrinsics) or estimated", true, "gt"},
+       {"every", "evaluate every K-th image", true, "1"},
+       {"out", "folder for results.md, results.json, images_<split>.csv, cdf.png", true, ""},
+       {"force", "write into an existing --out folder", false, ""},
+       {"backend", "cpu or vulkan", true, "cpu"},
+       {"device", "Vulkan device index or name substring", true, ""},
+       {"threads", "CPU backend threads (0: all cores)", true, "0"},
+       {"quiet", "no progress lines", false, ""}});
+  if (!p.parse(args)) return 0;
+  if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
+  if (p.get("data").empty()) throw UsageError("--data DIR is required");
+  const std::string focal = p.get("focal");
+  if (focal != "gt" && focal != "estimated") throw UsageError("--focal expects gt or estimated, got '" + focal + "'");
+  const int every = p.get_int("every");
+  if (every < 1) throw UsageError("--every must be positive");
+  const std::string out = p.get("out");
+  if (!out.empty() && fs::exists(out) && !fs::is_empty(out) && !p.has("force"))
+    throw UsageError("--out " + out + " exists and is not empty (use --force to write into it)");
+  std::vector<std::string> splits;
+  if (p.get("split") == "all") splits = {"T1-T7", "T1-T7_hard", "T10"};
+  else splits = {p.get("split")};
+
+  auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
+  const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
+  const auto net = model::load_model(*backend, model_path);
+  std::vector<localize::EvalResult> results;
+  std::vector<SplitSummary> summaries;
+  const bool quiet = p.has("quiet");
+  for (const std::string& split : splits) {
+    localize::EvalOptions o;
+    o.data = p.get("data");
+    o.split = split;
+    o.gt_focal = focal == "gt";
+    o.every = every;
+    const double t0 = now_ms();
+    if (!quiet)
+      o.progress = [&](int done, int total) {
+        const double el = (now_ms() - t0) / 1000;
+        std::fprintf(stderr, "\reval %s: %d/%d images  %.1f s/image  eta %.0f s   ", split.c_str(), done, total, el / done,
+                     el / done * (total - done));
+      };
+    results.push_back(localize::evaluate(*net, o));
+    if (!quiet) std::fprintf(stderr, "\n");
+    summaries.push_back(results.back().summary);
+  }
+  std::string md = results_table_markdown(summaries);
+  md += "\n| split | runtime per image (ms) | real failures | flagged (verdict not ok) | precision | recall |\n|---|---|---|---|---|---|\n";
+  for (const auto& r : results)
+    md += format("| %s | %.0f | %d | %d | %.2f | %.2f |\n", r.summary.split.c_str(), r.mean_runtime_ms,
+                 r.verdict.real_failures, r.verdict.flagged, r.verdict.precision(), r.verdict.recall());
+  std::printf("model %s, focal %s, every %d\n\n%s", model_path.c_str(), focal.c_str(), every, md.c_str());
+  if (!out.empty()) {
+    fs::create_directories(out);
+    std::ofstream(fs::path(out) / "results.md") << md;
+    nlohmann::json j = nlohmann::json::parse(results_table_json(summaries));
+    nlohmann::json extra = nlohmann::json::array();
+    for (const auto& r : results)
+      extra.push_back({{"split", r.summary.split}, {"runtime_ms", r.mean_runtime_ms},
+                       {"verdict", {{"real_failures", r.verdict.real_failures}, {"flagged", r.verdict.flagged},
+                                    {"precision", r.verdict.precision()}, {"recall", r.verdict.recall()}}}});
+    std::ofstream(fs::path(out) / "results.json") << nlohmann::json{{"model", model_path}, {"focal", focal}, {"every", every},
+                                                                    {"table", j}, {"splits", extra}}.dump(2) << "\n";
+    for (const auto& r : results) localize::write_image_csv((fs::path(out) / ("images_" + r.summary.split + ".csv")).string(), r.images);
+    localize::write_cdf_plot((fs::path(out) / "cdf.png").string(), results);
+  }
+  return 0;
+}
+
+}  // namespace
+
+TRAFFICLOC_COMMAND(eval, "eval", "the paper's Table 1 of the localization path over dataset splits", run_eval);
+
+}  // namespace trafficloc::cli

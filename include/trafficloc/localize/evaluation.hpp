@@ -1,0 +1,60 @@
+#pragma once
+// The paper's evaluation (Table 1) of the localization path over a dataset split: every image
+// localized without ground truth, then compared with its ground-truth pose.
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "trafficloc/localize/localizer.hpp"
+#include "trafficloc/pose/metrics.hpp"
+
+namespace trafficloc::localize {
+
+struct EvalOptions {
+  std::string data;
+  std::string split;            // T1-T7, T1-T7_hard, T10, val (held-out train images) or another split of the index
+  bool gt_focal = true;         // false: the focal is estimated
+  int every = 1;                // every K-th image of the split
+  int validation_every_groups = 8;  // "val": train images whose capture group is a multiple of this
+  LocalizeOptions localize;
+  std::function<void(int done, int total)> progress;
+};
+
+struct ImageResult {
+  std::string intersection;
+  int image = 0;                     // index in the intersection record
+  std::optional<PoseErrors> errors;  // nullopt: no pose
+  std::string verdict;
+  int inliers = 0, matches = 0;
+  std::vector<int> tiles;            // the tiles used
+  double focal = 0, focal_gt = 0;
+  StageTimes times;
+};
+
+struct VerdictQuality {
+  // A real failure: no pose, RRE > 10 deg or RTE > 5 m. Flagged: verdict != ok.
+  int real_failures = 0, flagged = 0, flagged_failures = 0;
+  double precision() const { return flagged ? double(flagged_failures) / flagged : 1.0; }
+  double recall() const { return real_failures ? double(flagged_failures) / real_failures : 1.0; }
+};
+
+struct EvalResult {
+  SplitSummary summary;
+  std::vector<ImageResult> images;
+  VerdictQuality verdict;
+  double mean_runtime_ms = 0;
+};
+
+// The intersections and image indices of a split (any split name the dataset lists; "val" is
+// the held-out images of the train intersections).
+std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const std::string& data, const std::string& split,
+                                                                          int every, int validation_every_groups = 8);
+
+EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& options);
+
+// Per-image CSV and a CDF plot (RRE and RTE) of one or more splits.
+void write_image_csv(const std::string& path, const std::vector<ImageResult>& images);
+void write_cdf_plot(const std::string& path, const std::vector<EvalResult>& results);
+
+}  // namespace trafficloc::localize

@@ -1,0 +1,82 @@
+#pragma once
+// The user pipeline without ground truth: one camera image and a map in, the camera pose out.
+// The map is cut into 50 m tiles (stride 25 m), each sampled and grouped as in training; the
+// image is encoded once and matched against every tile; tiles are ranked by the network's own
+// outputs (in-frustum probabilities times match similarities); each kept tile's groups give
+// coarse (window soft-argmax) then fine (soft-argmax in a w x w window) pixels; PnP-RANSAC runs
+// per tile and once more on the union of their inliers.
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "trafficloc/geometry/camera.hpp"
+#include "trafficloc/geometry/point_cloud.hpp"
+#include "trafficloc/geometry/tiling.hpp"
+#include "trafficloc/io/image.hpp"
+#include "trafficloc/model/trafficloc_net.hpp"
+#include "trafficloc/pose/multi_tile.hpp"
+#include "trafficloc/pose/pnp_ransac.hpp"
+
+namespace trafficloc::localize {
+
+// A map cut into tiles, each sampled and grouped once (reused for every image of that map).
+struct PreparedMap {
+  std::vector<Tile> tiles;
+  std::vector<model::TileInput> inputs;
+  std::vector<TileNormalisation> normalisations;
+};
+
+struct MapOptions {
+  TilingOptions tiling;
+  // Only tiles whose centre lies within `radius` metres (xy) of `prior` (when given).
+  std::optional<Eigen::Vector2d> prior;
+  double prior_radius = 50;
+  std::uint64_t seed = 1;
+};
+
+// Throws trafficloc::Error for an empty or non-finite map or one with no tile of enough points.
+PreparedMap prepare_map(const model::ModelConfig& config, const PointCloud& map, const MapOptions& options = {});
+
+struct LocalizeOptions {
+  int top_tiles = 3;               // tiles kept after ranking
+  float frustum_threshold = 0.5f;  // groups with in-frustum probability above this are matched...
+  int min_groups = 20;             // ...or the most probable min_groups when fewer pass
+  int coarse_radius = 2;           // window soft-argmax radius on the coarse map (patches)
+  // Inlier threshold in pixels of the input image; <= 0: 1 % of the image width (at least 3).
+  double reprojection_threshold = 0;
+  std::uint64_t seed = 1;
+};
+
+struct TileMatchSummary {
+  int tile = 0;          // index into PreparedMap::tiles
+  double score = 0;      // ranking score
+  int groups = 0;        // groups matched
+  bool used = false;     // among the top tiles
+  int inliers = 0;       // of its own PnP solve (used tiles)
+};
+
+struct StageTimes {
+  double image_encoder_ms = 0, tiles_ms = 0, pose_ms = 0, total_ms = 0;
+};
+
+struct Localization {
+  bool ok = false;
+  PoseEstimate pose;                   // T_cam_world, inliers, reprojection, K (focal)
+  std::vector<TileMatchSummary> tiles;  // every tile, ranked best first
+  TileMatches matches_all;             // the used tiles' matches, concatenated (pixels of the input image)
+  std::vector<std::uint8_t> inlier;    // per entry of matches_all: inlier of the final solve
+  std::vector<float> confidence;       // per entry of matches_all
+  std::string verdict;                 // ok | uncertain | failed
+  StageTimes times;
+};
+
+// K: the input image's intrinsics, or nullopt to estimate the focal. The image may have any
+// size: it is centre-cropped to the network's aspect ratio and resized.
+Localization localize(const model::TrafficLocNet& net, const RgbImage& image, const std::optional<Intrinsics>& K,
+                      const PreparedMap& map, const LocalizeOptions& options = {});
+
+// ok / uncertain / failed from the final solve's inlier count and share alone.
+std::string verdict_of(const PoseEstimate& pose, std::size_t matches);
+
+}  // namespace trafficloc::localize

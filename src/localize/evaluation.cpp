@@ -1,0 +1,152 @@
+#include "trafficloc/localize/evaluation.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/io/dataset.hpp"
+
+namespace trafficloc::localize {
+
+namespace fs = std::filesystem;
+
+std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const std::string& data, const std::string& split,
+                                                                          int every, int validation_every_groups) {
+  TL_CHECK(every >= 1, "eval: --every must be positive");
+  io::Dataset ds(data);
+  const bool val = split == "val";
+  const auto it = ds.index().splits.find(val ? "train" : split);
+  TL_CHECK(it != ds.index().splits.end(), "eval: the dataset has no split '" << split << "'");
+  const std::string capture = val ? "train" : io::capture_split_of(split);
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> out;
+  for (const std::string& name : it->second) {
+    if (!fs::exists(fs::path(ds.folder(name)) / "intersection.json")) continue;  // not generated
+    const io::IntersectionRecord rec = ds.intersection(name);
+    std::vector<std::size_t> chosen;
+    for (std::size_t i : io::images_of_split(rec, capture)) {
+      if (val && rec.images[i].capture_group % validation_every_groups != 0) continue;
+      chosen.push_back(i);
+    }
+    std::vector<std::size_t> kept;
+    for (std::size_t k = 0; k < chosen.size(); k += std::size_t(every)) kept.push_back(chosen[k]);
+    if (!kept.empty()) out.push_back({name, kept});
+  }
+  TL_CHECK(!out.empty(), "eval: split '" << split << "' of " << data << " has no generated images");
+  return out;
+}
+
+EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
+  io::Dataset ds(o.data);
+  const auto work = split_images(o.data, o.split, o.every, o.validation_every_groups);
+  int total = 0, done = 0;
+  for (const auto& w : work) total += int(w.second.size());
+  EvalResult r;
+  std::vector<std::optional<PoseErrors>> errors;
+  double runtime = 0;
+  for (const auto& [name, images] : work) {
+    const io::IntersectionRecord rec = ds.intersection(name);
+    const PointCloud map = ds.map(rec);
+    const PreparedMap prepared = prepare_map(net.config, map);
+    for (std::size_t i : images) {
+      const io::ImageRecord& ir = rec.images[i];
+      const RgbImage image = ds.image(rec, i);
+      const Localization loc = localize(net, image, o.gt_focal ? std::optional<Intrinsics>(ir.K) : std::nullopt, prepared,
+                                        o.localize);
+      ImageResult ires;
+      ires.intersection = name;
+      ires.image = int(i);
+      if (loc.ok) ires.errors = pose_errors(ir.T_cam_world, loc.pose.T_cam_world);
+      ires.verdict = loc.verdict;
+      ires.inliers = int(loc.pose.inlier_count());
+      ires.matches = int(loc.matches_all.pixels.size());
+      for (const auto& t : loc.tiles)
+        if (t.used) ires.tiles.push_back(t.tile);
+      ires.focal = loc.pose.focal;
+      ires.focal_gt = ir.K.fx;
+      ires.times = loc.times;
+      runtime += loc.times.total_ms;
+      const bool failure = !ires.errors || ires.errors->rre_euler_deg > 10 || ires.errors->rte_m > 5;
+      const bool flagged = loc.verdict != "ok";
+      r.verdict.real_failures += failure;
+      r.verdict.flagged += flagged;
+      r.verdict.flagged_failures += failure && flagged;
+      errors.push_back(ires.errors);
+      r.images.push_back(std::move(ires));
+      if (o.progress) o.progress(++done, total);
+    }
+  }
+  r.summary = summarise_split(o.split, errors);
+  r.mean_runtime_ms = runtime / std::max<std::size_t>(1, r.images.size());
+  return r;
+}
+
+void write_image_csv(const std::string& path, const std::vector<ImageResult>& images) {
+  std::ofstream f(path);
+  TL_CHECK(f, "cannot write " << path);
+  f << "intersection,image,ok,rre_euler_deg,rre_geodesic_deg,rte_m,centre_error_m,verdict,inliers,matches,tiles,focal,"
+       "focal_gt,image_encoder_ms,tiles_ms,pose_ms,total_ms\n";
+  for (const ImageResult& r : images) {
+    f << r.intersection << ',' << r.image << ',' << (r.errors ? 1 : 0) << ',';
+    if (r.errors)
+      f << r.errors->rre_euler_deg << ',' << r.errors->rre_geodesic_deg << ',' << r.errors->rte_m << ','
+        << r.errors->centre_error_m << ',';
+    else
+      f << ",,,,";
+    f << r.verdict << ',' << r.inliers << ',' << r.matches << ',';
+    for (std::size_t i = 0; i < r.tiles.size(); ++i) f << (i ? " " : "") << r.tiles[i];
+    f << ',' << r.focal << ',' << r.focal_gt << ',' << r.times.image_encoder_ms << ',' << r.times.tiles_ms << ','
+      << r.times.pose_ms << ',' << r.times.total_ms << '\n';
+  }
+  TL_CHECK(f.good(), "cannot write " << path);
+}
+
+void write_cdf_plot(const std::string& path, const std::vector<EvalResult>& results) {
+  // Two panels: fraction of images with RRE (geodesic, deg) <= x over [0, 20] and RTE (m) <= x over [0, 10].
+  const int pw = 420, ph = 300, margin = 46;
+  cv::Mat img(ph + 2 * margin, 2 * (pw + 2 * margin), CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Scalar colours[] = {{200, 60, 30}, {30, 120, 220}, {40, 160, 60}, {150, 60, 180}, {90, 90, 90}, {0, 160, 160}};
+  for (int panel = 0; panel < 2; ++panel) {
+    const int x0 = panel * (pw + 2 * margin) + margin, y0 = margin;
+    const double xmax = panel == 0 ? 20.0 : 10.0;
+    cv::rectangle(img, cv::Rect(x0, y0, pw, ph), cv::Scalar(0, 0, 0), 1);
+    for (int g = 1; g < 4; ++g) {
+      cv::line(img, {x0 + g * pw / 4, y0}, {x0 + g * pw / 4, y0 + ph}, cv::Scalar(225, 225, 225), 1);
+      cv::line(img, {x0, y0 + g * ph / 4}, {x0 + pw, y0 + g * ph / 4}, cv::Scalar(225, 225, 225), 1);
+    }
+    cv::putText(img, panel == 0 ? "RRE (geodesic, deg)" : "RTE (m)", {x0 + pw / 2 - 70, y0 + ph + 36},
+                cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    for (int g = 0; g <= 4; ++g) {
+      char buf[16];
+      std::snprintf(buf, sizeof buf, "%g", xmax * g / 4);
+      cv::putText(img, buf, {x0 + g * pw / 4 - 8, y0 + ph + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      std::snprintf(buf, sizeof buf, "%d%%", 25 * g);
+      cv::putText(img, buf, {x0 - 40, y0 + ph - g * ph / 4 + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    }
+    for (std::size_t s = 0; s < results.size(); ++s) {
+      std::vector<double> v;
+      for (const ImageResult& r : results[s].images)
+        v.push_back(r.errors ? (panel == 0 ? r.errors->rre_geodesic_deg : r.errors->rte_m) : 1e9);
+      std::sort(v.begin(), v.end());
+      std::vector<cv::Point> pts;
+      for (int px = 0; px <= pw; ++px) {
+        const double x = xmax * px / pw;
+        const double frac = double(std::upper_bound(v.begin(), v.end(), x) - v.begin()) / std::max<std::size_t>(1, v.size());
+        pts.push_back({x0 + px, y0 + ph - int(std::lround(frac * ph))});
+      }
+      const cv::Scalar col = colours[s % 6];
+      cv::polylines(img, pts, false, col, 2, cv::LINE_AA);
+      if (panel == 0)
+        cv::putText(img, results[s].summary.split, {x0 + pw - 110, y0 + ph - 12 - 18 * int(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                    col, 1, cv::LINE_AA);
+    }
+  }
+  RgbImage out(img.cols, img.rows);
+  std::copy(img.data, img.data + out.rgb.size(), out.rgb.begin());
+  write_png(path, out);
+}
+
+}  // namespace trafficloc::localize

@@ -1,0 +1,183 @@
+#include "trafficloc/localize/localizer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numeric>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/geometry/augmentation.hpp"
+#include "trafficloc/tensor/ops.hpp"
+#include "trafficloc/train/training_sample.hpp"
+
+namespace trafficloc::localize {
+
+using namespace tensor;
+
+namespace {
+double ms_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t).count();
+}
+double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
+
+// The centred window of the network's aspect ratio inside an image.
+struct Window {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+};
+Window centred_window(int width, int height, const model::ModelConfig& c) {
+  const double aspect = double(c.image_width) / c.image_height;
+  Window win{0, 0, width, int(std::lround(width / aspect))};
+  if (win.h > height) win = {0, 0, int(std::lround(height * aspect)), height};
+  win.x0 = (width - win.w) / 2;
+  win.y0 = (height - win.h) / 2;
+  return win;
+}
+}  // namespace
+
+PreparedMap prepare_map(const model::ModelConfig& config, const PointCloud& map, const MapOptions& options) {
+  TL_CHECK(!map.empty(), "the map has no points");
+  for (const Eigen::Vector3f& p : map.xyz) TL_CHECK(p.allFinite(), "the map has a non-finite point");
+  PreparedMap out;
+  for (Tile& t : make_tiles(map, options.tiling)) {
+    if (options.prior) {
+      const Eigen::Vector3f c = t.centre();
+      if ((Eigen::Vector2d(c.x(), c.y()) - *options.prior).norm() > options.prior_radius) continue;
+    }
+    train::PreparedTile pt = train::prepare_tile(config, map, t, options.seed + out.tiles.size());
+    out.inputs.push_back(std::move(pt.input));
+    out.normalisations.push_back(pt.normalisation);
+    out.tiles.push_back(std::move(t));
+  }
+  TL_CHECK(!out.tiles.empty(), "the map has no tile with at least " << options.tiling.min_points
+                                                                     << " points" << (options.prior ? " near the prior" : ""));
+  return out;
+}
+
+std::string verdict_of(const PoseEstimate& pose, std::size_t matches) {
+  if (!pose.ok()) return "failed";
+  const double n = double(pose.inlier_count()), share = matches ? n / double(matches) : 0;
+  if (n >= 30 && share >= 0.25) return "ok";
+  if (n >= 12) return "uncertain";
+  return "failed";
+}
+
+Localization localize(const model::TrafficLocNet& net, const RgbImage& image, const std::optional<Intrinsics>& K,
+                      const PreparedMap& map, const LocalizeOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const model::ModelConfig& c = net.config;
+  TL_CHECK(image.width > 0 && image.height > 0, "the image is empty");
+  if (K) {
+    TL_CHECK(K->valid() && std::isfinite(K->fx) && std::isfinite(K->fy), "the intrinsics must have positive focal lengths");
+    TL_CHECK(K->width == image.width && K->height == image.height,
+             "the intrinsics are for a " << K->width << "x" << K->height << " image, the image is " << image.width
+                                         << "x" << image.height);
+    TL_CHECK(K->cx >= -0.5 && K->cx <= image.width - 0.5 && K->cy >= -0.5 && K->cy <= image.height - 0.5,
+             "the principal point (" << K->cx << ", " << K->cy << ") lies outside the image");
+  }
+  Backend& be = net.backend();
+  NoGradGuard no_grad;
+  const Window win = centred_window(image.width, image.height, c);
+  const RgbImage net_image = crop_resize(image, win.x0, win.y0, win.w, win.h, c.image_width, c.image_height);
+  // Network pixels back to the input image (resize_intrinsics' pixel-centre convention).
+  const double sx = double(win.w) / c.image_width, sy = double(win.h) / c.image_height;
+  auto to_input = [&](double u, double v) { return Eigen::Vector2d((u + 0.5) * sx - 0.5 + win.x0, (v + 0.5) * sy - 0.5 + win.y0); };
+
+  Localization out;
+  auto t0 = std::chrono::steady_clock::now();
+  const model::EncodedImage enc = net.encode_image(model::image_tensor(be, net_image));
+  be.finish();
+  out.times.image_encoder_ms = ms_since(t0);
+
+  t0 = std::chrono::steady_clock::now();
+  struct Candidate {
+    TileMatches matches;
+    std::vector<float> confidence;
+    double score = 0;
+  };
+  std::vector<Candidate> cand(map.tiles.size());
+  const int w = c.window, fw = c.fine_width(), fh = c.fine_height();
+  for (std::size_t ti = 0; ti < map.tiles.size(); ++ti) {
+    const model::TileOutput t = net.match_tile(enc, map.inputs[ti], false);
+    const std::vector<float> logit = t.frustum_logits.to_host();
+    const int m = int(logit.size());
+    std::vector<int> order(m);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return logit[a] > logit[b]; });
+    std::vector<int32_t> rows;
+    for (int g : order)
+      if (sigmoid(logit[g]) > o.frustum_threshold || int(rows.size()) < o.min_groups) rows.push_back(g);
+    const int k = int(rows.size());
+    const Tensor maps = scale(reshape(gather_rows(t.similarity, rows), {k, c.grid_rows(), c.grid_cols()}),
+                              1.f / c.coarse_temperature);
+    const std::vector<float> coarse = window_soft_argmax(maps, o.coarse_radius, 1.f).to_host();
+    const std::vector<float> best = max(reshape(gather_rows(t.similarity, rows), {k, c.patches()}), 1).values.to_host();
+    std::vector<Eigen::Vector2i> tl(k);
+    for (int i = 0; i < k; ++i) {
+      // Coarse cell -> network pixel -> fine cell; the window centred there.
+      const double pu = (coarse[2 * i] + 0.5) * c.patch_stride - 0.5, pv = (coarse[2 * i + 1] + 0.5) * c.patch_stride - 0.5;
+      const double fu = (pu + 0.5) / c.fine_stride - 0.5, fv = (pv + 0.5) / c.fine_stride - 0.5;
+      tl[i] = {std::clamp(int(std::lround(fu)) - w / 2, 0, fw - w), std::clamp(int(std::lround(fv)) - w / 2, 0, fh - w)};
+    }
+    const std::vector<float> fine = soft_argmax(net.fine_logits(enc, t, rows, tl), 1.f).to_host();
+    Candidate& cd = cand[ti];
+    const TileNormalisation& norm = map.normalisations[ti];
+    for (int i = 0; i < k; ++i) {
+      const double fu = fine[2 * i] + tl[i].x(), fv = fine[2 * i + 1] + tl[i].y();
+      const double pu = (fu + 0.5) * c.fine_stride - 0.5, pv = (fv + 0.5) * c.fine_stride - 0.5;
+      const float p = float(sigmoid(logit[rows[i]]));
+      cd.matches.pixels.push_back(to_input(pu, pv));
+      cd.matches.points.push_back(norm.to_world(map.inputs[ti].groups.centres[std::size_t(rows[i])]).cast<double>());
+      cd.confidence.push_back(p * std::max(0.f, best[i]));
+      if (p > o.frustum_threshold) cd.score += p * std::max(0.f, best[i]);
+    }
+  }
+  out.times.tiles_ms = ms_since(t0);
+
+  // Rank tiles, keep the best few.
+  std::vector<int> rank(cand.size());
+  std::iota(rank.begin(), rank.end(), 0);
+  std::sort(rank.begin(), rank.end(), [&](int a, int b) { return cand[a].score > cand[b].score; });
+  std::vector<TileMatches> used;
+  std::vector<int> used_tiles;
+  for (int r : rank) {
+    TileMatchSummary s;
+    s.tile = r;
+    s.score = cand[r].score;
+    s.groups = int(cand[r].matches.pixels.size());
+    s.used = int(used.size()) < o.top_tiles;
+    if (s.used) {
+      used.push_back(cand[r].matches);
+      used_tiles.push_back(r);
+    }
+    out.tiles.push_back(s);
+  }
+
+  t0 = std::chrono::steady_clock::now();
+  PnpOptions pnp;
+  pnp.reprojection_threshold = o.reprojection_threshold > 0 ? o.reprojection_threshold : std::max(3.0, 0.01 * image.width);
+  pnp.seed = o.seed;
+  FocalSearchOptions focal;
+  focal.pnp = pnp;
+  const MultiTileEstimate est = K ? estimate_pose_multi_tile(used, *K, pnp)
+                                  : estimate_pose_multi_tile_unknown_focal(used, image.width, image.height, focal);
+  out.times.pose_ms = ms_since(t0);
+  out.pose = est.overall;
+  std::vector<std::size_t> offset(used.size() + 1, 0);
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    offset[i + 1] = offset[i] + used[i].pixels.size();
+    out.matches_all.pixels.insert(out.matches_all.pixels.end(), used[i].pixels.begin(), used[i].pixels.end());
+    out.matches_all.points.insert(out.matches_all.points.end(), used[i].points.begin(), used[i].points.end());
+    const auto& conf = cand[used_tiles[i]].confidence;
+    out.confidence.insert(out.confidence.end(), conf.begin(), conf.end());
+    if (i < est.per_tile.size()) out.tiles[i].inliers = int(est.per_tile[i].inlier_count());
+  }
+  out.inlier.assign(out.matches_all.pixels.size(), 0);
+  if (est.overall.ok())
+    for (const MatchRef& r : est.overall_inliers) out.inlier[offset[r.tile] + r.match] = 1;
+  out.ok = est.overall.ok();
+  out.verdict = verdict_of(est.overall, out.matches_all.pixels.size());
+  out.times.total_ms = ms_since(t_start);
+  return out;
+}
+
+}  // namespace trafficloc::localize

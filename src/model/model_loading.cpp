@@ -1,0 +1,52 @@
+#include "trafficloc/model/model_loading.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/nn/model_file.hpp"
+
+namespace trafficloc::model {
+
+std::unique_ptr<TrafficLocNet> load_model(Backend& backend, const std::string& path) {
+  const nn::ModelFileContents file = nn::read_model_file(path);
+  TL_CHECK(file.kind == "weights" || file.kind == "checkpoint",
+           path << ": a model file of kind '" << file.kind << "', expected weights");
+  ModelConfig config;
+  try {
+    config = model_config_from_json(file.config_json);
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  auto net = std::make_unique<TrafficLocNet>(nn::Scope::root(backend, 0), config);
+  std::vector<nn::TensorRecord> records;
+  for (const nn::TensorRecord& r : file.tensors)
+    if (r.name.rfind("optimizer.", 0) != 0) records.push_back(r);  // a checkpoint's optimizer state
+  try {
+    nn::load_weights(*net, records);
+  } catch (const Error& e) {
+    throw Error(path + ": " + e.what());
+  }
+  net->train(false);
+  return net;
+}
+
+std::string default_model_path() {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> candidates;
+  if (const char* env = std::getenv("TRAFFICLOC_MODEL")) return env;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "models" / "trafficloc_edge.model");
+  candidates.push_back(fs::path(TRAFFICLOC_SOURCE_DIR) / "models" / "trafficloc_edge.model");
+  for (const fs::path& p : candidates)
+    if (fs::exists(p)) return p.string();
+  throw Error("no model file given and the default models/trafficloc_edge.model was not found (use --model FILE)");
+}
+
+void save_model(const TrafficLocNet& net, const std::string& path, bool fp16) {
+  nn::ModelFileContents w{"weights", to_json(net.config), nn::snapshot(net), ""};
+  nn::write_model_file(path, w, fp16 ? nn::Storage::f16 : nn::Storage::f32);
+}
+
+}  // namespace trafficloc::model
