@@ -61,13 +61,11 @@ LossGrad gal_loss(const std::vector<double>& logits, int heads, const std::vecto
   return r;
 }
 
-LossGrad contrastive_loss(const std::vector<double>& points, const std::vector<double>& patches, int channels,
-                          const std::vector<Eigen::Vector2d>& positions, const ContrastiveOptions& o) {
-  const int k = int(positions.size());
-  TL_CHECK(channels > 0 && points.size() == std::size_t(k) * channels && patches.size() == points.size(),
-           "contrastive loss: features do not match " << k << " pairs of " << channels << " channels");
-  // Items 0..k-1 are points, k..2k-1 patches; item i's partner is i +- k.
-  const int n = 2 * k;
+namespace {
+// Pairwise feature distances d = |f_a - f_b| = sqrt(2 - 2 f_a.f_b) of unit vectors; items
+// 0..k-1 are points, k..2k-1 patches.
+Eigen::MatrixXd pair_distances(const std::vector<double>& points, const std::vector<double>& patches, int channels) {
+  const int k = int(points.size() / std::size_t(channels)), n = 2 * k;
   auto feature = [&](int i) { return i < k ? &points[std::size_t(i) * channels] : &patches[std::size_t(i - k) * channels]; };
   Eigen::MatrixXd d(n, n);
   for (int a = 0; a < n; ++a)
@@ -76,6 +74,42 @@ LossGrad contrastive_loss(const std::vector<double>& points, const std::vector<d
       for (int c = 0; c < channels; ++c) s += feature(a)[c] * feature(b)[c];
       d(a, b) = d(b, a) = std::sqrt(std::max(2 - 2 * s, 1e-12));
     }
+  return d;
+}
+}  // namespace
+
+Eigen::MatrixXd circle_weights(const std::vector<double>& points, const std::vector<double>& patches, int channels,
+                               const ContrastiveOptions& o) {
+  const Eigen::MatrixXd d = pair_distances(points, patches, channels);
+  const int n = int(d.rows()), k = n / 2;
+  Eigen::MatrixXd w(n, n);
+  for (int a = 0; a < n; ++a)
+    for (int b = 0; b < n; ++b) {
+      const bool positive = b == (a < k ? a + k : a - k);
+      w(a, b) = positive ? o.gamma * std::max(0.0, d(a, b) - o.positive_margin)
+                         : o.gamma * std::max(0.0, o.negative_margin - d(a, b));
+    }
+  return w;
+}
+
+LossGrad contrastive_loss(const std::vector<double>& points, const std::vector<double>& patches, int channels,
+                          const std::vector<Eigen::Vector2d>& positions, const ContrastiveOptions& o) {
+  TL_CHECK(channels > 0 && points.size() == positions.size() * channels && patches.size() == points.size(),
+           "contrastive loss: features do not match " << positions.size() << " pairs of " << channels << " channels");
+  // The weights are held constant, as in the circle loss: they only say how far a pair is from its optimum.
+  return contrastive_loss_with_weights(points, patches, channels, positions, o, circle_weights(points, patches, channels, o));
+}
+
+LossGrad contrastive_loss_with_weights(const std::vector<double>& points, const std::vector<double>& patches, int channels,
+                                       const std::vector<Eigen::Vector2d>& positions, const ContrastiveOptions& o,
+                                       const Eigen::MatrixXd& w) {
+  const int k = int(positions.size());
+  TL_CHECK(channels > 0 && points.size() == std::size_t(k) * channels && patches.size() == points.size(),
+           "contrastive loss: features do not match " << k << " pairs of " << channels << " channels");
+  const int n = 2 * k;
+  TL_CHECK(w.rows() == n && w.cols() == n, "contrastive loss: weights of the wrong size");
+  auto feature = [&](int i) { return i < k ? &points[std::size_t(i) * channels] : &patches[std::size_t(i - k) * channels]; };
+  const Eigen::MatrixXd d = pair_distances(points, patches, channels);
   Eigen::MatrixXd dl_dd = Eigen::MatrixXd::Zero(n, n);
   int anchors = 0;
   double total = 0;
@@ -90,14 +124,11 @@ LossGrad contrastive_loss(const std::vector<double>& points, const std::vector<d
     }
     if (neg.empty()) continue;
     ++anchors;
-    const double dp = d(a, partner);
-    const double wp = o.gamma * std::max(0.0, dp - o.positive_margin);
-    const double lp = wp * (dp - o.positive_margin);  // one positive: logsumexp is the term itself
+    const double lp = w(a, partner) * (d(a, partner) - o.positive_margin);  // one positive: its term is the logsumexp
     double mx = -1e300;
     std::vector<double> t(neg.size());
     for (std::size_t j = 0; j < neg.size(); ++j) {
-      const double dn = d(a, neg[j]);
-      t[j] = o.gamma * std::max(0.0, o.negative_margin - dn) * (o.negative_margin - dn);
+      t[j] = w(a, neg[j]) * (o.negative_margin - d(a, neg[j]));
       mx = std::max(mx, t[j]);
     }
     double se = 0;
@@ -105,11 +136,8 @@ LossGrad contrastive_loss(const std::vector<double>& points, const std::vector<d
     const double ln = mx + std::log(se);
     total += softplus(lp + ln);
     const double outer = sigmoid(lp + ln);
-    dl_dd(a, partner) += outer * wp;
-    for (std::size_t j = 0; j < neg.size(); ++j) {
-      const double dn = d(a, neg[j]);
-      dl_dd(a, neg[j]) += outer * std::exp(t[j] - ln) * -o.gamma * std::max(0.0, o.negative_margin - dn);
-    }
+    dl_dd(a, partner) += outer * w(a, partner);
+    for (std::size_t j = 0; j < neg.size(); ++j) dl_dd(a, neg[j]) -= outer * std::exp(t[j] - ln) * w(a, neg[j]);
   }
   LossGrad r{0, std::vector<double>(2 * points.size(), 0.0)};
   if (anchors == 0) return r;

@@ -40,6 +40,13 @@ struct ContrastiveOptions {
 // anchors. grad: first K * C values for the points, then K * C for the patches.
 LossGrad contrastive_loss(const std::vector<double>& points, const std::vector<double>& patches, int channels,
                           const std::vector<Eigen::Vector2d>& positions, const ContrastiveOptions& options = {});
+// The same loss with the pair weights a_p, a_n given (2K x 2K, from circle_weights at some
+// features): its gradient is the exact derivative, which the finite-difference test checks.
+Eigen::MatrixXd circle_weights(const std::vector<double>& points, const std::vector<double>& patches, int channels,
+                               const ContrastiveOptions& options = {});
+LossGrad contrastive_loss_with_weights(const std::vector<double>& points, const std::vector<double>& patches, int channels,
+                                       const std::vector<Eigen::Vector2d>& positions, const ContrastiveOptions& options,
+                                       const Eigen::MatrixXd& weights);
 
 // Mean Euclidean distance between predicted and target 2-D positions (K x 2): DTA and the
 // fine L2 term.
