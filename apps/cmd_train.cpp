@@ -29,6 +29,7 @@ int run_train(const Args& args) {
        {"max-intersections", "train on the first N train intersections only", true, "-1"},
        {"lr", "Adam learning rate", true, "5e-4"},
        {"lr-halve-every", "halve the learning rate every N epochs", true, "5"},
+       {"warmup", "linear learning-rate warm-up over this many steps", true, "0"},
        {"pairs", "kappa: sampled ground-truth pairs per step", true, "64"},
        {"max-minutes", "stop with a checkpoint after this many minutes", true, "-1"},
        {"checkpoint-every", "steps between checkpoints", true, "200"},
@@ -58,6 +59,7 @@ int run_train(const Args& args) {
   o.lr = float(p.get_double("lr"));
   o.lr_halve_every = p.get_int("lr-halve-every");
   o.losses.pairs = p.get_int("pairs");
+  o.warmup_steps = p.get_int("warmup");
   o.max_minutes = p.get_double("max-minutes");
   o.checkpoint_every = p.get_int("checkpoint-every");
   o.seed = std::uint64_t(p.get_int("seed"));
@@ -69,7 +71,7 @@ int run_train(const Args& args) {
   o.sampling.augment = !p.has("no-augment");
   o.resume = p.has("resume");
   o.quiet = p.has("quiet");
-  if (o.epochs < 1 || o.images_per_tile < 1 || o.lr <= 0 || o.lr_halve_every < 1 || o.losses.pairs < 2 ||
+  if (o.epochs < 1 || o.images_per_tile < 1 || o.lr <= 0 || o.lr_halve_every < 1 || o.losses.pairs < 2 || o.warmup_steps < 0 ||
       o.checkpoint_every < 1)
     throw UsageError("--epochs, --images-per-tile, --lr, --lr-halve-every, --checkpoint-every must be positive, --pairs >= 2");
   auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));

@@ -52,7 +52,7 @@ json losses_json(const StepLosses& l) {
 std::string options_json(const TrainOptions& o) {
   const LossSwitches& s = o.losses;
   return json{{"data", o.data}, {"epochs", o.epochs}, {"images_per_tile", o.images_per_tile},
-              {"max_intersections", o.max_intersections}, {"lr", o.lr}, {"lr_halve_every", o.lr_halve_every},
+              {"max_intersections", o.max_intersections}, {"lr", o.lr}, {"lr_halve_every", o.lr_halve_every}, {"warmup_steps", o.warmup_steps},
               {"weight_decay", o.weight_decay}, {"seed", o.seed}, {"validation_every_groups", o.validation_every_groups},
               {"augment", o.sampling.augment}, {"min_crop_scale", o.sampling.min_crop_scale},
               {"losses", {{"gal", s.gal}, {"gal_variant", s.gal_variant == GalVariant::bce ? "bce" : "l1"},
@@ -143,7 +143,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   int avg_n = 0;
   for (; epoch < o.epochs; ++epoch, index_in_epoch = 0) {
     const std::vector<Pair> pairs = epoch_pairs(images_of_tile, o.images_per_tile, o.seed, epoch);
-    adam.set_lr(nn::step_decay_lr(o.lr, epoch, o.lr_halve_every, 0.5f));
+    const float epoch_lr = nn::step_decay_lr(o.lr, epoch, o.lr_halve_every, 0.5f);
     for (; index_in_epoch < std::int64_t(pairs.size()); ++index_in_epoch) {
       const Pair& pr = pairs[std::size_t(index_in_epoch)];
       const Scene& sc = scenes[std::size_t(pr.intersection)];
@@ -156,6 +156,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
                                                     ir.T_cam_world, sc.map, sc.tiles[std::size_t(pr.tile)], o.sampling,
                                                     sample_seed);
       std::mt19937_64 rng(sample_seed ^ 0x5bd1e995ull);
+      adam.set_lr(o.warmup_steps > 0 ? nn::warmup_lr(epoch_lr, step, o.warmup_steps) : epoch_lr);
       adam.zero_grad();
       const StepLosses l = train_step(net, s, o.losses, rng);
       adam.step();

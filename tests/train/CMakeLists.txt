@@ -1,3 +1,3 @@
 trafficloc_add_test(test_train
-  SOURCES train_fixture.cpp test_overfit.cpp test_losses.cpp
-  LIBS trafficloc::train trafficloc::sim trafficloc::cpu trafficloc::vk)
+  SOURCES train_fixture.cpp test_overfit.cpp test_losses.cpp test_training_sample.cpp test_network.cpp
+  LIBS trafficloc::train trafficloc::localize trafficloc::sim trafficloc::cpu trafficloc::vk)

@@ -25,6 +25,7 @@ struct TrainOptions {
   int max_intersections = -1;     // use only the first n train intersections (-1: all)
   float lr = 5e-4f;
   int lr_halve_every = 5;         // epochs
+  int warmup_steps = 0;           // linear warm-up of the learning rate
   double weight_decay = 0.0;
   int checkpoint_every = 200;     // steps
   double max_minutes = -1;        // stop (with a checkpoint) after this long; -1: no limit

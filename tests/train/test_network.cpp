@@ -1,0 +1,101 @@
+// The whole network: every trainable parameter receives a gradient from the full loss; a saved
+// model loads back bit for bit; the Vulkan and CPU backends agree on the same weights.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "train_fixture.hpp"
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/io/dataset.hpp"
+#include "trafficloc/model/model_loading.hpp"
+#include "trafficloc/nn/model_file.hpp"
+#include "trafficloc/tensor/ops.hpp"
+#include "trafficloc/train/train_step.hpp"
+#include "trafficloc/vk/vulkan_backend.hpp"
+
+namespace trafficloc::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+TrainingSample first_sample(const model::ModelConfig& cfg) {
+  io::Dataset data(test::small_dataset());
+  const io::IntersectionRecord rec = data.intersection("old_town_02");
+  const PointCloud map = data.map(rec);
+  const auto tiles = make_tiles(map);
+  const io::TileRecord& tr = rec.tiles.front();
+  for (const Tile& t : tiles)
+    if ((t.min_corner - tr.min_corner).norm() < 1e-3f) {
+      const int img = tr.images.front();
+      const DepthMap depth = data.depth(rec, img);
+      return make_training_sample(cfg, data.image(rec, img), &depth, rec.images[img].K, rec.images[img].T_cam_world, map, t,
+                                  {}, 9);
+    }
+  throw Error("no tile");
+}
+
+TEST(Network, EveryParameterGetsAGradient) {
+  const model::ModelConfig cfg = test::tiny_config();
+  const TrainingSample s = first_sample(cfg);
+  cpu::CpuBackend be;
+  model::TrafficLocNet net(nn::Scope::root(be, 2), cfg);
+  std::mt19937_64 rng(1);
+  train_step(net, s, {}, rng);
+  int checked = 0;
+  for (const auto& p : net.named_parameters()) {
+    if (!p.tensor->requires_grad()) continue;
+    const tensor::Tensor g = p.tensor->grad();
+    ASSERT_TRUE(g.defined()) << p.name << " got no gradient";
+    double norm = 0;
+    for (float v : g.to_host()) norm += double(v) * v;
+    EXPECT_GT(norm, 0.0) << p.name << " has an all-zero gradient";
+    ++checked;
+  }
+  EXPECT_GT(checked, 50);
+}
+
+TEST(Network, SavedModelLoadsBackAndBackendsAgree) {
+  const model::ModelConfig cfg = test::tiny_config();
+  const TrainingSample s = first_sample(cfg);
+  cpu::CpuBackend cpu_be;
+  model::TrafficLocNet net(nn::Scope::root(cpu_be, 4), cfg);
+  const fs::path file = fs::temp_directory_path() / ("trafficloc_net_" + std::to_string(::getpid()) + ".model");
+  model::save_model(net, file.string(), false);
+  auto outputs = [&](const model::TrafficLocNet& n) {
+    tensor::NoGradGuard ng;
+    const model::EncodedImage e = n.encode_image(model::image_tensor(n.backend(), s.image));
+    const model::TileOutput t = n.match_tile(e, s.tile, false);
+    std::vector<float> v = t.similarity.to_host();
+    for (float x : t.frustum_logits.to_host()) v.push_back(x);
+    for (float x : t.point_fine.to_host()) v.push_back(x);
+    return v;
+  };
+  const std::vector<float> ref = outputs(net);
+  // Same backend: bit for bit.
+  const auto again = model::load_model(cpu_be, file.string());
+  EXPECT_EQ(outputs(*again), ref);
+  // Vulkan (lavapipe here) on the same weights.
+  vk::VulkanBackend vk_be;
+  const auto on_gpu = model::load_model(vk_be, file.string());
+  const std::vector<float> got = outputs(*on_gpu);
+  ASSERT_EQ(got.size(), ref.size());
+  double worst = 0;
+  for (std::size_t i = 0; i < ref.size(); ++i) worst = std::max(worst, double(std::abs(got[i] - ref[i])));
+  EXPECT_LT(worst, 2e-3) << "largest difference between the backends";
+  // A damaged file is refused with a message naming the file.
+  fs::resize_file(file, fs::file_size(file) / 2);
+  try {
+    model::load_model(cpu_be, file.string());
+    ADD_FAILURE() << "a truncated model file loaded";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
+  }
+  fs::remove(file);
+}
+
+}  // namespace
+}  // namespace trafficloc::train

@@ -1,0 +1,64 @@
+// The augmented training sample keeps image and points consistent: with the pose in the tile
+// frame, the tile's points land on the surfaces the (cropped, resized) depth image shows, as
+// much with the random crop, rotation and shift as without them.
+#include <gtest/gtest.h>
+
+#include "train_fixture.hpp"
+#include "trafficloc/geometry/projection.hpp"
+#include "trafficloc/io/dataset.hpp"
+#include "trafficloc/train/training_sample.hpp"
+
+namespace trafficloc::train {
+namespace {
+
+// Share of the points in the frustum whose depth agrees with the depth image within 1 m.
+double surface_agreement(const TrainingSample& s, const DepthMap& depth) {
+  std::vector<Eigen::Vector3f> metric;
+  for (const Eigen::Vector3f& p : s.tile.points) metric.push_back(p / s.tile_scale);
+  const auto projected = project_points(metric, s.K, s.T_cam_tile);
+  const auto on = visible_in_depth_map(projected, s.K, depth, 1.0, DepthTest::on_surface);
+  std::size_t in = 0, agree = 0;
+  for (std::size_t i = 0; i < projected.size(); ++i) {
+    in += projected[i].in_frustum;
+    agree += on[i];
+  }
+  return in ? double(agree) / double(in) : 0.0;
+}
+
+TEST(TrainingSample, AugmentationKeepsImageAndPointsConsistent) {
+  io::Dataset data(test::small_dataset());
+  const io::IntersectionRecord rec = data.intersection("old_town_02");
+  const PointCloud map = data.map(rec);
+  const auto tiles = make_tiles(map);
+  const io::TileRecord& tr = rec.tiles.front();
+  const Tile* tile = nullptr;
+  for (const Tile& t : tiles)
+    if ((t.min_corner - tr.min_corner).norm() < 1e-3f) tile = &t;
+  ASSERT_TRUE(tile && !tr.images.empty());
+  const int img = tr.images.front();
+  const RgbImage image = data.image(rec, img);
+  const DepthMap depth = data.depth(rec, img);
+  const model::ModelConfig cfg = test::tiny_config();
+  for (bool augment : {false, true}) {
+    SampleOptions so;
+    so.augment = augment;
+    so.min_crop_scale = 0.6;
+    for (std::uint64_t seed : {1, 2, 3}) {
+      const TrainingSample s = make_training_sample(cfg, image, &depth, rec.images[img].K, rec.images[img].T_cam_world,
+                                                   map, *tile, so, seed);
+      EXPECT_EQ(s.image.width, cfg.image_width);
+      EXPECT_EQ(s.image.height, cfg.image_height);
+      // The depth image through the same crop and resize as the image.
+      const double aspect = double(cfg.image_width) / cfg.image_height;
+      const double scale = s.K.fx / (rec.images[img].K.fx * cfg.image_width / image.width);
+      const int cw = int(std::lround(image.width / scale)), ch = int(std::lround(image.width / aspect / scale));
+      const DepthMap d = crop_resize(depth, (image.width - cw) / 2, (image.height - ch) / 2, cw, ch, cfg.image_width,
+                                     cfg.image_height);
+      EXPECT_GT(surface_agreement(s, d), 0.6) << "augment " << augment << " seed " << seed;
+      EXPECT_FALSE(s.visible.empty());
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trafficloc::train
