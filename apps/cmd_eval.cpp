@@ -50,6 +50,7 @@ int run_eval(const Args& args) {
   if (p.get("split") == "all") splits = {"T1-T7", "T1-T7_hard", "T10"};
   else splits = {p.get("split")};
 
+  for (const std::string& split : splits) localize::split_images(p.get("data"), split, every);  // fail early
   auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);

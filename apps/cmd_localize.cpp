@@ -88,6 +88,7 @@ int run_localize(const Args& args) {
     if (!(deg > 1 && deg < 179)) throw UsageError("--hfov expects degrees in (1, 179)");
     K = Intrinsics::from_hfov(image.width, image.height, deg * M_PI / 180);
   }
+  if (K) localize::check_intrinsics(*K, image.width, image.height);  // before the slow steps
   const PointCloud map = read_point_cloud(p.get("map"));
   auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");

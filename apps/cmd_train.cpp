@@ -4,6 +4,9 @@
 #include "args.hpp"
 #include "backend_choice.hpp"
 #include "command.hpp"
+#include <nlohmann/json.hpp>
+
+#include "trafficloc/localize/evaluation.hpp"
 #include "trafficloc/model/config.hpp"
 #include "trafficloc/train/trainer.hpp"
 
@@ -40,6 +43,7 @@ int run_train(const Args& args) {
        {"ncl", "ablation: normal contrastive learning (inter-modal pairs only) instead of ICL", false, ""},
        {"no-fine", "ablation: no fine matching losses", false, ""},
        {"no-augment", "no crop / rotation / shift augmentation", false, ""},
+       {"val-every", "validate after each epoch on every K-th held-out image (0: no validation)", true, "8"},
        {"resume", "continue the run in --out from last.ckpt", false, ""},
        {"quiet", "no progress lines", false, ""}});
   if (!p.parse(args)) return 0;
@@ -74,6 +78,23 @@ int run_train(const Args& args) {
   if (o.epochs < 1 || o.images_per_tile < 1 || o.lr <= 0 || o.lr_halve_every < 1 || o.losses.pairs < 2 || o.warmup_steps < 0 ||
       o.checkpoint_every < 1)
     throw UsageError("--epochs, --images-per-tile, --lr, --lr-halve-every, --checkpoint-every must be positive, --pairs >= 2");
+  const int val_every = p.get_int("val-every");
+  if (val_every < 0) throw UsageError("--val-every must be >= 0");
+  if (val_every > 0)
+    o.validate = [&o, val_every](const model::TrafficLocNet& net, int) {
+      // The held-out images of the train intersections through the real pose path.
+      localize::EvalOptions eo;
+      eo.data = o.data;
+      eo.split = "val";
+      eo.every = val_every;
+      eo.validation_every_groups = o.validation_every_groups;
+      const localize::EvalResult r = localize::evaluate(net, eo);
+      const SplitSummary& s = r.summary;
+      // Score: registration recall, ties broken by the median rotation error.
+      return nlohmann::json{{"images", s.images}, {"rr", s.registration_recall}, {"median_rre_deg", s.rre_euler_deg.median},
+                            {"median_rte_m", s.rte_m.median}, {"score", s.registration_recall - 1e-3 * s.rre_euler_deg.median}}
+          .dump();
+    };
   auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
   const train::TrainReport r = train::train(o, *backend);
   std::printf("train: %lld steps, %d epochs done, %.1f samples/s, %.0f s%s\n", (long long)r.steps, r.epochs_done,

@@ -53,6 +53,16 @@ PreparedMap prepare_map(const model::ModelConfig& config, const PointCloud& map,
   return out;
 }
 
+void check_intrinsics(const Intrinsics& K, int width, int height) {
+  TL_CHECK(K.fx > 0 && K.fy > 0 && std::isfinite(K.fx) && std::isfinite(K.fy),
+           "the intrinsics must have positive focal lengths, got fx " << K.fx << ", fy " << K.fy);
+  TL_CHECK(K.width == width && K.height == height,
+           "the intrinsics are for a " << K.width << "x" << K.height << " image, the image is " << width << "x" << height);
+  TL_CHECK(std::isfinite(K.cx) && std::isfinite(K.cy) && K.cx >= -0.5 && K.cx <= width - 0.5 && K.cy >= -0.5 &&
+               K.cy <= height - 0.5,
+           "the principal point (" << K.cx << ", " << K.cy << ") lies outside the " << width << "x" << height << " image");
+}
+
 std::string verdict_of(const PoseEstimate& pose, std::size_t matches) {
   if (!pose.ok()) return "failed";
   const double n = double(pose.inlier_count()), share = matches ? n / double(matches) : 0;
@@ -66,14 +76,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   const auto t_start = std::chrono::steady_clock::now();
   const model::ModelConfig& c = net.config;
   TL_CHECK(image.width > 0 && image.height > 0, "the image is empty");
-  if (K) {
-    TL_CHECK(K->valid() && std::isfinite(K->fx) && std::isfinite(K->fy), "the intrinsics must have positive focal lengths");
-    TL_CHECK(K->width == image.width && K->height == image.height,
-             "the intrinsics are for a " << K->width << "x" << K->height << " image, the image is " << image.width
-                                         << "x" << image.height);
-    TL_CHECK(K->cx >= -0.5 && K->cx <= image.width - 0.5 && K->cy >= -0.5 && K->cy <= image.height - 0.5,
-             "the principal point (" << K->cx << ", " << K->cy << ") lies outside the image");
-  }
+  if (K) check_intrinsics(*K, image.width, image.height);
   Backend& be = net.backend();
   NoGradGuard no_grad;
   const Window win = centred_window(image.width, image.height, c);

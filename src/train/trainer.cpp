@@ -136,6 +136,12 @@ TrainReport train(const TrainOptions& o, Backend& be) {
                 be.name().c_str());
 
   TrainReport report;
+  double best_score = -1e300;
+  if (fs::exists(fs::path(o.out) / "val.jsonl")) {  // a resumed run keeps its best so far
+    std::ifstream in(fs::path(o.out) / "val.jsonl");
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) best_score = std::max(best_score, json::parse(line).at("score").get<double>());
+  }
   tensor::Arena arena(be);
   const auto run_start = clock::now();
   std::int64_t steps_this_run = 0;
@@ -204,6 +210,17 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     index_in_epoch = 0;
     save();
     model::save_model(net, (fs::path(o.out) / ("epoch_" + std::to_string(epoch) + ".model")).string(), false);
+    if (o.validate) {
+      json v = json::parse(o.validate(net, epoch));
+      v["epoch"] = epoch;
+      std::ofstream(fs::path(o.out) / "val.jsonl", std::ios::app) << v.dump() << "\n";
+      const double score = v.at("score").get<double>();
+      if (score > best_score) {
+        best_score = score;
+        model::save_model(net, (fs::path(o.out) / "best.model").string(), false);
+      }
+      if (!o.quiet) std::printf("validation after epoch %d: %s\n", epoch, v.dump().c_str());
+    }
     --epoch;
   }
   report.steps = step;

@@ -20,3 +20,26 @@ add_test(NAME cli.no_vulkan_loader
 add_test(NAME cli.no_vulkan_device
   COMMAND ${CMAKE_COMMAND} -E env VK_ICD_FILENAMES=/nonexistent/icd.json VK_DRIVER_FILES=/nonexistent/icd.json
           ${expect} "no Vulkan device|no Vulkan 1.2 driver" ${cli} bench gemm)
+
+# localize / eval / train: a small generated dataset is the fixture (map, images, poses).
+set(small ${CMAKE_CURRENT_BINARY_DIR}/small_dataset)
+set(inter ${small}/old_town_02)
+add_test(NAME cli.fixture_small_dataset
+  COMMAND ${CMAKE_COMMAND} -E env ${cli} synth --preset small --seed 2 --only old_town_02,old_town_01 --quiet --overwrite --out ${small})
+set_tests_properties(cli.fixture_small_dataset PROPERTIES FIXTURES_SETUP small_dataset)
+function(cli_failure name pattern)
+  add_test(NAME cli.${name} COMMAND ${expect} "${pattern}" ${ARGN})
+  set_tests_properties(cli.${name} PROPERTIES FIXTURES_REQUIRED small_dataset)
+endfunction()
+cli_failure(localize_missing_map "no such file" ${cli} localize --map ${small}/none.pcd --image ${inter}/images/train_0000.png --hfov 90)
+cli_failure(localize_not_an_image "cannot read image" ${cli} localize --map ${inter}/map.pcd --image ${inter}/intersection.json --hfov 90)
+cli_failure(localize_bad_focal "positive focal" ${cli} localize --map ${inter}/map.pcd --image ${inter}/images/train_0000.png --intrinsics 0,100,10,10)
+cli_failure(localize_principal_point_outside "principal point" ${cli} localize --map ${inter}/map.pcd --image ${inter}/images/train_0000.png --intrinsics 100,100,9000,10)
+cli_failure(localize_malformed_intrinsics "comma-separated numbers" ${cli} localize --map ${inter}/map.pcd --image ${inter}/images/train_0000.png --intrinsics 1,2,x,4)
+cli_failure(localize_not_a_model "not a trafficloc model file" ${cli} localize --map ${inter}/map.pcd --image ${inter}/images/train_0000.png --hfov 90 --model ${inter}/intersection.json)
+cli_failure(localize_stray_argument "unexpected argument" ${cli} localize --map ${inter}/map.pcd --image ${inter}/images/train_0000.png stray)
+cli_failure(localize_refuses_overwrite "exists" ${cli} localize --map ${inter}/map.pcd --image ${inter}/images/train_0000.png --json ${inter}/intersection.json)
+cli_failure(eval_bad_focal "expects gt or estimated" ${cli} eval --data ${small} --focal maybe)
+cli_failure(eval_unknown_split "no split 'T99'" ${cli} eval --data ${small} --split T99 --model ${inter}/intersection.json)
+cli_failure(train_missing_data "dataset|cannot|not found|No such" ${cli} train --data ${small}/none --out ${small}/run)
+cli_failure(train_bad_preset "unknown model preset" ${cli} train --data ${small} --out ${small}/run --preset huge)

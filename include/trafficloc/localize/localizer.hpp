@@ -76,6 +76,10 @@ struct Localization {
 Localization localize(const model::TrafficLocNet& net, const RgbImage& image, const std::optional<Intrinsics>& K,
                       const PreparedMap& map, const LocalizeOptions& options = {});
 
+// Throws trafficloc::Error (one line) for intrinsics that are not finite and positive, belong
+// to another image size or put the principal point outside the image.
+void check_intrinsics(const Intrinsics& K, int width, int height);
+
 // ok / uncertain / failed from the final solve's inlier count and share alone.
 std::string verdict_of(const PoseEstimate& pose, std::size_t matches);
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "trafficloc/model/config.hpp"
+#include "trafficloc/model/trafficloc_net.hpp"
 #include "trafficloc/train/train_step.hpp"
 
 namespace trafficloc::train {
@@ -33,6 +34,10 @@ struct TrainOptions {
   bool resume = false;
   std::uint64_t seed = 1;
   bool quiet = false;
+  // Called after every epoch with the network: returns validation figures (JSON object text with
+  // a numeric "score", higher is better) logged to val.jsonl; the best epoch is kept as
+  // best.model. Empty: no validation.
+  std::function<std::string(const model::TrafficLocNet&, int epoch)> validate;
 };
 
 struct Pair {
