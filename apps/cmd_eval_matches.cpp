@@ -35,7 +35,8 @@ int run_eval_matches(const Args& args) {
                {"threads", "CPU backend threads (0: all cores)", true, "0"},
                {"top-tiles", "localization: tiles kept after ranking", true, "3"},
                {"frustum-threshold", "localization: in-frustum probability to keep a group", true, "0.5"},
-               {"min-groups", "localization: groups kept at least per tile", true, "20"}});
+               {"min-groups", "localization: groups kept at least per tile", true, "20"},
+               {"no-mutual", "localization: no mutual nearest neighbour check", false, ""}});
   if (!p.parse(args)) return 0;
   if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
   if (p.get("data").empty()) throw UsageError("--data DIR is required");
@@ -63,6 +64,7 @@ int run_eval_matches(const Args& args) {
         lo.top_tiles = p.get_int("top-tiles");
         lo.frustum_threshold = float(p.get_double("frustum-threshold"));
         lo.min_groups = p.get_int("min-groups");
+        lo.mutual_check = !p.has("no-mutual");
         const localize::Localization loc = localize::localize(*net, image, rec.images[i].K, prepared, lo);
         const auto& mm = loc.matches_all;
         for (std::size_t q = 0; q < mm.pixels.size(); ++q) {

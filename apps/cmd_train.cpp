@@ -42,8 +42,11 @@ int run_train(const Args& args) {
        {"no-dta", "ablation: no Dense Training Alignment", false, ""},
        {"ncl", "ablation: normal contrastive learning (inter-modal pairs only) instead of ICL", false, ""},
        {"no-fine", "ablation: no fine matching losses", false, ""},
+       {"coarse-ce", "add a cross-entropy of each sampled group's similarity row at its true patch (not in the paper)", false, ""},
+       {"max-rotation", "largest random z-rotation of the tiles, degrees", true, "360"},
        {"no-augment", "no crop / rotation / shift augmentation", false, ""},
        {"val-every", "validate after each epoch on every K-th held-out image (0: no validation)", true, "8"},
+       {"init", "start from the weights of this model file (same preset) instead of the seed", true, ""},
        {"resume", "continue the run in --out from last.ckpt", false, ""},
        {"quiet", "no progress lines", false, ""}});
   if (!p.parse(args)) return 0;
@@ -72,8 +75,12 @@ int run_train(const Args& args) {
   o.losses.dta = !p.has("no-dta");
   o.losses.icl = !p.has("ncl");
   o.losses.fine = !p.has("no-fine");
+  o.losses.coarse_ce = p.has("coarse-ce");
+  o.sampling.max_rotation_deg = p.get_double("max-rotation");
+  if (o.sampling.max_rotation_deg < 0 || o.sampling.max_rotation_deg > 360) throw UsageError("--max-rotation expects degrees in [0, 360]");
   o.sampling.augment = !p.has("no-augment");
   o.resume = p.has("resume");
+  o.init = p.get("init");
   o.quiet = p.has("quiet");
   if (o.epochs < 1 || o.images_per_tile < 1 || o.lr <= 0 || o.lr_halve_every < 1 || o.losses.pairs < 2 || o.warmup_steps < 0 ||
       o.checkpoint_every < 1)

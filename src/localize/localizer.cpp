@@ -20,6 +20,23 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
+// The groups of `rows` (similarity rows of `patches` values) that are their best patch's best group.
+std::vector<int32_t> mutual_nearest(const std::vector<float>& sim, int patches, const std::vector<int32_t>& rows) {
+  std::vector<int> best_patch(rows.size());
+  std::vector<float> patch_best(std::size_t(patches), -2.f);
+  std::vector<int> patch_owner(std::size_t(patches), -1);
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const float* r = &sim[std::size_t(rows[i]) * patches];
+    best_patch[i] = int(std::max_element(r, r + patches) - r);
+    for (int q = 0; q < patches; ++q)
+      if (r[q] > patch_best[std::size_t(q)]) patch_best[std::size_t(q)] = r[q], patch_owner[std::size_t(q)] = int(i);
+  }
+  std::vector<int32_t> kept;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (patch_owner[std::size_t(best_patch[i])] == int(i)) kept.push_back(rows[i]);
+  return kept;
+}
+
 // The centred window of the network's aspect ratio inside an image.
 struct Window {
   int x0 = 0, y0 = 0, w = 0, h = 0;
@@ -109,6 +126,8 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     std::vector<int32_t> rows;
     for (int g : order)
       if (sigmoid(logit[g]) > o.frustum_threshold || int(rows.size()) < o.min_groups) rows.push_back(g);
+    if (o.mutual_check) rows = mutual_nearest(t.similarity.to_host(), c.patches(), rows);
+    if (rows.empty()) continue;
     const int k = int(rows.size());
     const Tensor maps = scale(reshape(gather_rows(t.similarity, rows), {k, c.grid_rows(), c.grid_cols()}),
                               1.f / c.coarse_temperature);

@@ -1,9 +1,6 @@
 #include "trafficloc/train/train_step.hpp"
 
 #include <algorithm>
-#include <chrono>
-#include <cstdio>
-#include <cstdlib>
 #include <cmath>
 #include <set>
 
@@ -34,7 +31,6 @@ StepLosses train_step(const model::TrafficLocNet& net, const TrainingSample& s, 
   const model::ModelConfig& c = net.config;
   Backend& be = net.backend();
   StepLosses out;
-  const auto tf = std::chrono::steady_clock::now();
   const model::EncodedImage enc = net.encode_image(model::image_tensor(be, s.image));
   const model::TileOutput t = net.match_tile(enc, s.tile, sw.gal);
   const int m = int(s.centres_tile.size()), p = c.patches();
@@ -99,6 +95,14 @@ StepLosses train_step(const model::TrafficLocNet& net, const TrainingSample& s, 
       seeds.push_back({t.point_coarse, upload(be, t.point_coarse.shape(), gp)});
       seeds.push_back({t.image_coarse, upload(be, t.image_coarse.shape(), gi)});
     }
+    if (sw.coarse_ce) {
+      const Tensor logits = scale(gather_rows(t.similarity, rows), 1.f / c.coarse_temperature);
+      std::vector<int> target(k);
+      for (int i = 0; i < k; ++i) target[i] = chosen[i]->patch_index;
+      const LossGrad ce = cross_entropy(to_f64(logits), p, target);
+      out.coarse_ce = ce.loss;
+      seeds.push_back({logits, upload(be, logits.shape(), ce.grad)});
+    }
     if (sw.dta) {  // soft-argmax over each chosen group's whole similarity map
       const Tensor maps = reshape(gather_rows(t.similarity, rows), {k, c.grid_rows(), c.grid_cols()});
       const Tensor uv = soft_argmax(maps, c.coarse_temperature);
@@ -130,14 +134,7 @@ StepLosses train_step(const model::TrafficLocNet& net, const TrainingSample& s, 
     }
   }
   TL_CHECK(!seeds.empty(), "train step: every loss is switched off");
-  static const bool timing = std::getenv("TRAFFICLOC_STEP_TIMING") != nullptr;
-  const auto tb = std::chrono::steady_clock::now();
   backward(seeds);
-  be.finish();
-  if (timing)
-    std::fprintf(stderr, "step: forward+losses %.1f ms, backward %.1f ms\n",
-                 std::chrono::duration<double, std::milli>(tb - tf).count(),
-                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - tb).count());
   return out;
 }
 

@@ -13,6 +13,7 @@
 #include "trafficloc/nn/adam.hpp"
 #include "trafficloc/nn/checkpoint.hpp"
 #include "trafficloc/model/model_loading.hpp"
+#include "trafficloc/nn/model_file.hpp"
 #include "trafficloc/nn/schedule.hpp"
 #include "trafficloc/tensor/ops.hpp"
 
@@ -51,12 +52,14 @@ json losses_json(const StepLosses& l) {
 
 std::string options_json(const TrainOptions& o) {
   const LossSwitches& s = o.losses;
-  return json{{"data", o.data}, {"epochs", o.epochs}, {"images_per_tile", o.images_per_tile},
+  return json{{"data", o.data}, {"init", o.init}, {"epochs", o.epochs}, {"images_per_tile", o.images_per_tile},
               {"max_intersections", o.max_intersections}, {"lr", o.lr}, {"lr_halve_every", o.lr_halve_every}, {"warmup_steps", o.warmup_steps},
               {"weight_decay", o.weight_decay}, {"seed", o.seed}, {"validation_every_groups", o.validation_every_groups},
               {"augment", o.sampling.augment}, {"min_crop_scale", o.sampling.min_crop_scale},
               {"losses", {{"gal", s.gal}, {"gal_variant", s.gal_variant == GalVariant::bce ? "bce" : "l1"},
-                          {"frustum", s.frustum}, {"icl", s.icl}, {"dta", s.dta}, {"fine", s.fine}, {"pairs", s.pairs}}}}
+                          {"frustum", s.frustum}, {"icl", s.icl}, {"dta", s.dta}, {"fine", s.fine}, {"pairs", s.pairs},
+                          {"coarse_ce", s.coarse_ce}}},
+              {"max_rotation_deg", o.sampling.max_rotation_deg}}
       .dump();
 }
 
@@ -107,6 +110,12 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   const fs::path ckpt = fs::path(o.out) / "last.ckpt";
   TL_CHECK(o.resume || !fs::exists(ckpt), "train: " << o.out << " already holds a run (use --resume to continue it)");
   model::TrafficLocNet net(nn::Scope::root(be, o.seed), o.model);
+  if (!o.init.empty() && !(o.resume && fs::exists(ckpt))) {
+    const nn::ModelFileContents init = nn::read_model_file(o.init);
+    TL_CHECK(model::model_config_from_json(init.config_json).preset == o.model.preset,
+             "train: --init " << o.init << " holds a model of another preset");
+    nn::load_weights(net, init.tensors);
+  }
   nn::AdamOptions ao;
   ao.lr = o.lr;
   ao.weight_decay = float(o.weight_decay);
@@ -128,7 +137,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     nn::save_checkpoint(ckpt.string(), net, adam, config_json, st.dump());
   };
   std::ofstream log(fs::path(o.out) / "log.csv", std::ios::app);
-  if (log.tellp() == 0) log << "step,epoch,lr,total,gal,frustum,coarse,dta,fine_ce,fine_l2,visible,pairs,samples_per_s\n";
+  if (log.tellp() == 0) log << "step,epoch,lr,total,gal,frustum,coarse,dta,fine_ce,fine_l2,visible,pairs,samples_per_s,coarse_ce\n";
   if (!o.quiet)
     std::printf("train: %zu intersections, %zu train images, %lld parameters (%lld trainable), backend %s\n",
                 scenes.size(), train_images, (long long)net.parameter_count(),
@@ -172,12 +181,14 @@ TrainReport train(const TrainOptions& o, Backend& be) {
       const double rate = steps_this_run / std::max(elapsed, 1e-9);
       avg.gal += l.gal, avg.frustum += l.frustum, avg.coarse += l.coarse, avg.dta += l.dta;
       avg.fine_ce += l.fine_ce, avg.fine_l2 += l.fine_l2, avg.visible += l.visible, avg.pairs += l.pairs;
+      avg.coarse_ce += l.coarse_ce;
       ++avg_n;
       if (step % 20 == 0) {
         const double n = avg_n;
         log << step << ',' << epoch << ',' << adam.lr() << ',' << avg.total() / n << ',' << avg.gal / n << ','
             << avg.frustum / n << ',' << avg.coarse / n << ',' << avg.dta / n << ',' << avg.fine_ce / n << ','
-            << avg.fine_l2 / n << ',' << avg.visible / n << ',' << avg.pairs / n << ',' << rate << '\n';
+            << avg.fine_l2 / n << ',' << avg.visible / n << ',' << avg.pairs / n << ',' << rate << ','
+            << avg.coarse_ce / n << '\n';
         log.flush();
         if (!o.quiet) {
           const double left = double(pairs.size() - index_in_epoch) + double(o.epochs - epoch - 1) * double(pairs.size());

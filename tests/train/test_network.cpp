@@ -2,6 +2,7 @@
 // model loads back bit for bit; the Vulkan and CPU backends agree on the same weights.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <unistd.h>
 
@@ -30,10 +31,13 @@ TrainingSample first_sample(const model::ModelConfig& cfg) {
   const io::TileRecord& tr = rec.tiles.front();
   for (const Tile& t : tiles)
     if ((t.min_corner - tr.min_corner).norm() < 1e-3f) {
-      const int img = tr.images.front();
+      const std::size_t best = std::max_element(tr.fractions.begin(), tr.fractions.end()) - tr.fractions.begin();
+      const int img = tr.images[best];
       const DepthMap depth = data.depth(rec, img);
+      SampleOptions so;
+      so.augment = false;  // the tile's best view: every loss term has pairs to work on
       return make_training_sample(cfg, data.image(rec, img), &depth, rec.images[img].K, rec.images[img].T_cam_world, map, t,
-                                  {}, 9);
+                                  so, 9);
     }
   throw Error("no tile");
 }
@@ -41,6 +45,7 @@ TrainingSample first_sample(const model::ModelConfig& cfg) {
 TEST(Network, EveryParameterGetsAGradient) {
   const model::ModelConfig cfg = test::tiny_config();
   const TrainingSample s = first_sample(cfg);
+  ASSERT_GE(s.visible.size(), 10u);
   cpu::CpuBackend be;
   model::TrafficLocNet net(nn::Scope::root(be, 2), cfg);
   std::mt19937_64 rng(1);

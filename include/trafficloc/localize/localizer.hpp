@@ -43,6 +43,9 @@ struct LocalizeOptions {
   float frustum_threshold = 0.5f;  // groups with in-frustum probability above this are matched...
   int min_groups = 20;             // ...or the most probable min_groups when fewer pass
   int coarse_radius = 2;           // window soft-argmax radius on the coarse map (patches)
+  // Keep only mutual nearest neighbours: a group whose best patch has it as its best group
+  // (among the groups kept by the in-frustum test).
+  bool mutual_check = true;
   // Inlier threshold in pixels of the input image; <= 0: 1 % of the image width (at least 3).
   double reprojection_threshold = 0;
   std::uint64_t seed = 1;

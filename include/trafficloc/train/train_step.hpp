@@ -19,14 +19,17 @@ struct LossSwitches {
   bool icl = true;          // false: NCL (inter-modal pairs only)
   bool dta = true;          // Dense Training Alignment
   bool fine = true;         // fine matching losses
+  // Not in the paper: cross-entropy of every sampled group's coarse similarity row (divided by
+  // the coarse temperature) at its true patch, a dense classification signal beside ICL + DTA.
+  bool coarse_ce = false;
   int pairs = 64;           // kappa: sampled visible groups per step
   ContrastiveOptions contrastive;
 };
 
 struct StepLosses {
-  double gal = 0, frustum = 0, coarse = 0, dta = 0, fine_ce = 0, fine_l2 = 0;
+  double gal = 0, frustum = 0, coarse = 0, dta = 0, fine_ce = 0, fine_l2 = 0, coarse_ce = 0;
   int visible = 0, pairs = 0;
-  double total() const { return gal + frustum + coarse + dta + fine_ce + fine_l2; }
+  double total() const { return gal + frustum + coarse + dta + fine_ce + fine_l2 + coarse_ce; }
 };
 
 // Runs forward + backward (gradients accumulate into the parameters). The sample must come

@@ -32,6 +32,7 @@ struct TrainOptions {
   double max_minutes = -1;        // stop (with a checkpoint) after this long; -1: no limit
   int validation_every_groups = 8;  // capture groups g with g % this == 0 are validation
   bool resume = false;
+  std::string init;  // start from these weights (a model file of the same config), not from the seed
   std::uint64_t seed = 1;
   bool quiet = false;
   // Called after every epoch with the network: returns validation figures (JSON object text with
