@@ -5,6 +5,7 @@ find_package(PCL 1.12 REQUIRED COMPONENTS common io filters)
 trafficloc_add_module(geometry
   SOURCES
     point_cloud_io.cpp
+    point_cloud_header.cpp
     voxel_downsample.cpp
     tiling.cpp
     projection.cpp

@@ -15,6 +15,7 @@
 #include <cstring>
 #include <filesystem>
 
+#include "point_cloud_header.hpp"
 #include "trafficloc/core/error.hpp"
 
 namespace trafficloc {
@@ -75,6 +76,9 @@ PointCloud read_point_cloud(const std::string& path, const PointCloudReadOptions
   TL_CHECK(std::filesystem::is_regular_file(path, ec),
            "point cloud '" << path << "': no such file");
 
+  // PCL trusts headers and crashes on files that are not what they claim: check them first.
+  if (format == CloudFormat::pcd) check_pcd_header(path);
+  else check_ply_header(path);
   pcl::PCLPointCloud2 blob;
   int rc = -1;
   if (format == CloudFormat::pcd) {

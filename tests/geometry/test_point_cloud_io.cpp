@@ -145,5 +145,45 @@ TEST(PointCloudIo, RejectsBadFiles) {
   EXPECT_THROW(write_point_cloud((dir / "b.txt").string(), random_cloud(3, false, 1)), Error);
 }
 
+// Files that are not what they claim end in a one-line error naming the problem (PCL's readers
+// crashed on several of these before the headers were checked).
+TEST(PointCloudIo, RejectsMalformedHeadersBeforePcl) {
+  const auto dir = temp_dir();
+  auto expect_message = [](const std::filesystem::path& file, const std::string& part) {
+    try {
+      read_point_cloud(file.string());
+      ADD_FAILURE() << file << " was read";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  std::mt19937 rng(3);
+  std::string noise(3000, '\0');
+  for (char& c : noise) c = char(rng());
+  write_text(dir / "noise.pcd", noise);
+  expect_message(dir / "noise.pcd", "not a text header");
+  write_text(dir / "text.pcd", "hello world\n");
+  expect_message(dir / "text.pcd", "no 'DATA' line");
+  write_text(dir / "zero.pcd", "");
+  expect_message(dir / "zero.pcd", "no 'DATA' line");
+  write_text(dir / "mismatch.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+  expect_message(dir / "mismatch.pcd", "3 FIELDS but 2 SIZE");
+  write_text(dir / "points.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\nHEIGHT 1\nPOINTS 5\nDATA ascii\n1 2 3\n");
+  expect_message(dir / "points.pcd", "POINTS 5 differs");
+  write_text(dir / "short.pcd", "VERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nWIDTH 1000\nHEIGHT 1\nPOINTS 1000\nDATA binary\n" + std::string(100, 'a'));
+  expect_message(dir / "short.pcd", "truncated");
+  write_text(dir / "noise.ply", noise);
+  expect_message(dir / "noise.ply", "not a PLY file");
+  // A real binary PLY cut short.
+  const auto ply = dir / "cut.ply";
+  write_point_cloud(ply.string(), random_cloud(500, false, 2), true);
+  std::filesystem::resize_file(ply, std::filesystem::file_size(ply) - 1000);
+  expect_message(ply, "truncated");
+  const auto pcd = dir / "cut.pcd";
+  write_point_cloud(pcd.string(), random_cloud(500, true, 2), true);
+  std::filesystem::resize_file(pcd, std::filesystem::file_size(pcd) - 1000);
+  expect_message(pcd, "truncated");
+}
+
 }  // namespace
 }  // namespace trafficloc
