@@ -45,7 +45,7 @@ int run_train(const Args& args) {
        {"coarse-ce", "add a cross-entropy of each sampled group's similarity row at its true patch (not in the paper)", false, ""},
        {"max-rotation", "largest random z-rotation of the tiles, degrees", true, "360"},
        {"no-augment", "no crop / rotation / shift augmentation", false, ""},
-       {"val-every", "validate after each epoch on every K-th held-out image (0: no validation)", true, "8"},
+       {"val-every", "validate after each epoch on every K-th held-out image (0: no validation)", true, "32"},
        {"init", "start from the weights of this model file (same preset) instead of the seed", true, ""},
        {"resume", "continue the run in --out from last.ckpt", false, ""},
        {"quiet", "no progress lines", false, ""}});
@@ -97,8 +97,9 @@ int run_train(const Args& args) {
       eo.validation_every_groups = o.validation_every_groups;
       const localize::EvalResult r = localize::evaluate(net, eo);
       const SplitSummary& s = r.summary;
-      // Score: registration recall, ties broken by the median rotation error.
-      return nlohmann::json{{"images", s.images}, {"rr", s.registration_recall}, {"median_rre_deg", s.rre_euler_deg.median},
+      // Score: registration recall, ties broken by the median rotation error (medians are over
+      // the images with a pose; "failed" counts those without).
+      return nlohmann::json{{"images", s.images}, {"failed", s.failures}, {"rr", s.registration_recall}, {"median_rre_deg", s.rre_euler_deg.median},
                             {"median_rte_m", s.rte_m.median}, {"score", s.registration_recall - 1e-3 * s.rre_euler_deg.median}}
           .dump();
     };
