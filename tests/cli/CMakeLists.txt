@@ -43,3 +43,10 @@ cli_failure(eval_bad_focal "expects gt or estimated" ${cli} eval --data ${small}
 cli_failure(eval_unknown_split "no split 'T99'" ${cli} eval --data ${small} --split T99 --model ${inter}/intersection.json)
 cli_failure(train_missing_data "dataset|cannot|not found|No such" ${cli} train --data ${small}/none --out ${small}/run)
 cli_failure(train_bad_preset "unknown model preset" ${cli} train --data ${small} --out ${small}/run --preset huge)
+# The committed work-in-progress model loads and runs the whole localization path on a
+# generated image (its accuracy is in docs/accuracy.md, not asserted here).
+add_test(NAME cli.localize_with_committed_model
+  COMMAND ${cli} localize --model ${PROJECT_SOURCE_DIR}/models/trafficloc_edge_wip.model --map ${inter}/map.pcd
+          --image ${inter}/images/train_0000.png --hfov 90 --threads 1)
+set_tests_properties(cli.localize_with_committed_model PROPERTIES FIXTURES_REQUIRED small_dataset
+  PASS_REGULAR_EXPRESSION "verdict +(ok|uncertain|failed)" FAIL_REGULAR_EXPRESSION "error:")
