@@ -80,9 +80,7 @@ int run_eval_matches(const Args& args) {
       }
       for (const io::TileRecord& tr : rec.tiles) {
         if (std::find(tr.images.begin(), tr.images.end(), int(i)) == tr.images.end()) continue;
-        const Tile* tile = nullptr;
-        for (const Tile& t : tiles)
-          if ((t.min_corner - tr.min_corner).norm() < 1e-3f) tile = &t;
+        const Tile* tile = find_tile(tiles, tr.min_corner);
         if (!tile) continue;
         const train::TrainingSample s = train::make_training_sample(c, image, &depth, rec.images[i].K,
                                                                     rec.images[i].T_cam_world, map, *tile, so, 1);

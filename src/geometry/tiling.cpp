@@ -118,4 +118,10 @@ std::vector<Eigen::Vector3f> normalise_points(const PointCloud& map,
   return out;
 }
 
+const Tile* find_tile(const std::vector<Tile>& tiles, const Eigen::Vector3f& min_corner) {
+  for (const Tile& t : tiles)
+    if ((t.min_corner - min_corner).norm() < 1e-3f) return &t;
+  return nullptr;
+}
+
 }  // namespace trafficloc

@@ -37,18 +37,6 @@ std::vector<int32_t> mutual_nearest(const std::vector<float>& sim, int patches, 
   return kept;
 }
 
-// The centred window of the network's aspect ratio inside an image.
-struct Window {
-  int x0 = 0, y0 = 0, w = 0, h = 0;
-};
-Window centred_window(int width, int height, const model::ModelConfig& c) {
-  const double aspect = double(c.image_width) / c.image_height;
-  Window win{0, 0, width, int(std::lround(width / aspect))};
-  if (win.h > height) win = {0, 0, int(std::lround(height * aspect)), height};
-  win.x0 = (width - win.w) / 2;
-  win.y0 = (height - win.h) / 2;
-  return win;
-}
 }  // namespace
 
 PreparedMap prepare_map(const model::ModelConfig& config, const PointCloud& map, const MapOptions& options) {
@@ -96,7 +84,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   if (K) check_intrinsics(*K, image.width, image.height);
   Backend& be = net.backend();
   NoGradGuard no_grad;
-  const Window win = centred_window(image.width, image.height, c);
+  const train::ImageWindow win = train::network_window(image.width, image.height, c);
   const RgbImage net_image = crop_resize(image, win.x0, win.y0, win.w, win.h, c.image_width, c.image_height);
   // Network pixels back to the input image (resize_intrinsics' pixel-centre convention).
   const double sx = double(win.w) / c.image_width, sy = double(win.h) / c.image_height;

@@ -87,9 +87,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     const std::vector<Tile> tiles = make_tiles(sc.map);
     std::vector<std::vector<int>> per_tile;
     for (const io::TileRecord& tr : sc.record.tiles) {
-      const Tile* match = nullptr;
-      for (const Tile& t : tiles)
-        if ((t.min_corner - tr.min_corner).norm() < 1e-3f) match = &t;
+      const Tile* match = find_tile(tiles, tr.min_corner);
       if (!match) continue;
       std::vector<int> imgs;
       for (int i : tr.images) {

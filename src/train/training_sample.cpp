@@ -10,6 +10,15 @@
 
 namespace trafficloc::train {
 
+ImageWindow network_window(int width, int height, const model::ModelConfig& c) {
+  const double aspect = double(c.image_width) / c.image_height;
+  ImageWindow win{0, 0, width, int(std::lround(width / aspect))};
+  if (win.h > height) win = {0, 0, int(std::lround(height * aspect)), height};
+  win.x0 = (width - win.w) / 2;
+  win.y0 = (height - win.h) / 2;
+  return win;
+}
+
 PreparedTile prepare_tile(const model::ModelConfig& config, const PointCloud& map, const Tile& tile,
                           std::uint64_t seed) {
   PreparedTile t;
@@ -29,12 +38,8 @@ TrainingSample make_training_sample(const model::ModelConfig& config, const RgbI
                                                << "x" << image.height << " image");
   TrainingSample s;
   // Image: a centred window of the network's aspect ratio, resized to the network's size.
-  const double aspect = double(config.image_width) / config.image_height;
-  int cw = image.width, ch = int(std::lround(image.width / aspect));
-  if (ch > image.height) {
-    ch = image.height;
-    cw = int(std::lround(image.height * aspect));
-  }
+  const ImageWindow full = network_window(image.width, image.height, config);
+  int cw = full.w, ch = full.h;
   if (options.augment) {
     std::mt19937_64 rng(seed ^ 0xC0FFEEull);
     const double scale = std::uniform_real_distribution<double>(options.min_crop_scale, 1.0)(rng);

@@ -25,9 +25,7 @@ TEST(Overfit, OnePairLossesFall) {
   for (const auto& t : rec.tiles)
     if (!best || t.images.size() > best->images.size()) best = &t;
   ASSERT_TRUE(best && !best->images.empty());
-  const Tile* tile = nullptr;
-  for (const Tile& t : tiles)
-    if ((t.min_corner - best->min_corner).norm() < 1e-3f) tile = &t;
+  const Tile* tile = find_tile(tiles, best->min_corner);
   ASSERT_NE(tile, nullptr);
   const int img = best->images.front();
   const RgbImage image = data.image(rec, img);

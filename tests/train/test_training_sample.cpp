@@ -31,9 +31,7 @@ TEST(TrainingSample, AugmentationKeepsImageAndPointsConsistent) {
   const PointCloud map = data.map(rec);
   const auto tiles = make_tiles(map);
   const io::TileRecord& tr = rec.tiles.front();
-  const Tile* tile = nullptr;
-  for (const Tile& t : tiles)
-    if ((t.min_corner - tr.min_corner).norm() < 1e-3f) tile = &t;
+  const Tile* tile = find_tile(tiles, tr.min_corner);
   ASSERT_TRUE(tile && !tr.images.empty());
   const int img = tr.images.front();
   const RgbImage image = data.image(rec, img);

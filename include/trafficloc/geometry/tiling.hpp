@@ -34,6 +34,9 @@ struct Tile {
 // by their corner, x fastest, then y, then z.
 std::vector<Tile> make_tiles(const PointCloud& map, const TilingOptions& options = {});
 
+// The tile whose min corner is `min_corner` (within 1 mm), as a dataset's tile record names
+// it; nullptr when there is none.
+const Tile* find_tile(const std::vector<Tile>& tiles, const Eigen::Vector3f& min_corner);
 // Points per tile fed to the network (paper: N = 20480).
 inline constexpr std::size_t kTilePoints = 20480;
 

@@ -26,6 +26,13 @@ struct SampleOptions {
   double max_shift = 0.1;  // normalised units
 };
 
+// The centred window of the network's aspect ratio inside a width x height image (the crop
+// that is resized to the network's input).
+struct ImageWindow {
+  int x0 = 0, y0 = 0, w = 0, h = 0;
+};
+ImageWindow network_window(int width, int height, const model::ModelConfig& config);
+
 struct TrainingSample {
   RgbImage image;            // network input size
   Intrinsics K;              // of `image`
