@@ -32,6 +32,17 @@ void gemm(const GemmDesc& desc, const Tensor& a, const Tensor& b, const Tensor& 
                    desc.bias != BiasMode::None ? bias.slice() : BufferSlice());
 }
 
+// The defaults of the optional kernels: no fused version, the op runs its general form.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wunused-parameter"
+#define TL_KERNEL(name, params)
+#define TL_KERNEL_OPTIONAL(name, params, cpu, vulkan) \
+  bool Kernels::name params { return false; }
+#include "kernel_list.inc"
+#undef TL_KERNEL
+#undef TL_KERNEL_OPTIONAL
+#pragma GCC diagnostic pop
+
 Tensor empty_like(const Tensor& t) { return Tensor::empty(t.backend(), t.shape(), t.dtype()); }
 Tensor empty_like(const Tensor& t, Shape shape, DType dtype) {
   return Tensor::empty(t.backend(), std::move(shape), dtype);

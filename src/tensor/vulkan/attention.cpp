@@ -26,15 +26,14 @@ void VulkanKernels::attention_forward(const Tensor& q, const Tensor& k, const Te
     struct { uint32_t Lq, Lk, H, C, q_off, k_off4, v_off4, o_off, l_off; float scale; } p{
         u32(Lq), u32(Lk), u32(H), u32(C), off(q), texel_off4(k), texel_off4(v), off(o), off(lse), scale};
     // 8 invocations x 6 queries each per workgroup (QB in the shader).
-    ctx.dispatch(vk::Kernel{"nn/attention_texel", {u32(D)}},
-                 {rd(q), texel_rd(k), texel_rd(v), wr(o), wr(lse)},
-                 p, u32((Lq + 47) / 48), u32(H), u32(B));
+    dispatch<shaders::nn_attention_texel>(q, {u32(D)}, {rd(q), texel_rd(k), texel_rd(v), wr(o), wr(lse)}, p,
+                                          u32((Lq + 47) / 48), u32(H), u32(B));
     return;
   }
   struct { uint32_t Lq, Lk, H, C, q_off, k_off, v_off, o_off, l_off; float scale; } p{
       u32(Lq), u32(Lk), u32(H), u32(C), off(q), off(k), off(v), off(o), off(lse), scale};
   // The head dimension is a specialization constant: registers for q and the accumulator.
-  ctx.dispatch(vk::Kernel{"nn/attention", {u32(D)}}, {rd(q), rd(k), rd(v), wr(o), wr(lse)}, p, gx, u32(H), u32(B));
+  dispatch<shaders::nn_attention>(q, {u32(D)}, {rd(q), rd(k), rd(v), wr(o), wr(lse)}, p, gx, u32(H), u32(B));
 }
 
 bool VulkanKernels::attention_backward(const Tensor& q, const Tensor& k, const Tensor& v,
@@ -62,7 +61,7 @@ bool VulkanKernels::attention_backward(const Tensor& q, const Tensor& k, const T
     const Tensor rb = rowdot.rows(b * H * Lq, (b + 1) * H * Lq);
     struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off, mode; float scale; } pr{
         u32(H), u32(Lq), u32(Lk), u32(D), off(ob), off(ob), off(ob), off(gb), off(rb), 0u, scale};
-    run_1d(ob, "nn/attention_dscores", {rd(ob), rw(rb), rd(ob), rd(gb), rw(rb)}, pr, H * Lq, 64);
+    run_1d<shaders::nn_attention_dscores>(ob, {rd(ob), rw(rb), rd(ob), rd(gb), rw(rb)}, pr, H * Lq, 64);
   }
   struct Push {
     uint32_t Lq, Lk, H, C, q_off4, k_off4, v_off4, go_off4, l_off, rd_off, glog_off, nl, out_off, out2_off;
@@ -71,14 +70,16 @@ bool VulkanKernels::attention_backward(const Tensor& q, const Tensor& k, const T
   } p{u32(Lq), u32(Lk), u32(H), u32(C), texel_off4(q), texel_off4(k), texel_off4(v), texel_off4(go),
       off(lse), off(rowdot), off(glogits), u32(nl), off(gk), off(gv), scale, {-1, -1, -1, -1, -1, -1, -1, -1}};
   for (int64_t h = 0; h < std::min<int64_t>(H, 8); ++h) p.logit_slot[h] = head_to_logit[h];
-  ctx.dispatch(vk::Kernel{"nn/attention_backward_kv", {u32(D)}},
-               {texel_rd(q), texel_rd(k), texel_rd(v), texel_rd(go), rd(lse), rd(rowdot), rd(glogits), wr(gk), wr(gv)},
-               p, u32((Lk + 31) / 32), u32(H), u32(B));  // 8 lanes x 4 keys
+  dispatch<shaders::nn_attention_backward_kv>(
+      q, {u32(D)},
+      {texel_rd(q), texel_rd(k), texel_rd(v), texel_rd(go), rd(lse), rd(rowdot), rd(glogits), wr(gk), wr(gv)},
+      p, u32((Lk + 31) / 32), u32(H), u32(B));  // 8 lanes x 4 keys
   p.out_off = off(gq);
   p.out2_off = 0;
-  ctx.dispatch(vk::Kernel{"nn/attention_backward_q", {u32(D)}},
-               {texel_rd(q), texel_rd(k), texel_rd(v), texel_rd(go), rd(lse), rd(rowdot), rd(glogits), wr(gq)},
-               p, u32((Lq + 31) / 32), u32(H), u32(B));  // 8 lanes x 4 queries
+  dispatch<shaders::nn_attention_backward_q>(
+      q, {u32(D)},
+      {texel_rd(q), texel_rd(k), texel_rd(v), texel_rd(go), rd(lse), rd(rowdot), rd(glogits), wr(gq)},
+      p, u32((Lq + 31) / 32), u32(H), u32(B));  // 8 lanes x 4 queries
   return true;
 }
 
@@ -96,7 +97,7 @@ void VulkanKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t 
   struct { uint32_t rows, Lk, s_off, l_off; float scale; } p{u32(H * Lq), u32(Lk), off(s), off(lse), scale};
   uint32_t gx, gy, gz;
   row_grid(H * Lq, Lk, gx, gy, gz);
-  context_of(s).dispatch(vk::Kernel{"nn/attention_probs"}, {rw(s), rd(lse)}, p, gx, gy, gz);
+  dispatch<shaders::nn_attention_probs>(s, {}, {rw(s), rd(lse)}, p, gx, gy, gz);
 }
 
 void VulkanKernels::attention_dscores(const Tensor& prob, const Tensor& dp, const Tensor& o,
@@ -105,12 +106,12 @@ void VulkanKernels::attention_dscores(const Tensor& prob, const Tensor& dp, cons
   Tensor rowdot = Tensor::empty(prob.backend(), {H * Lq});
   struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off, mode; float scale; } p{
       u32(H), u32(Lq), u32(Lk), u32(D), off(prob), off(dp), off(o), off(go), off(rowdot), 0u, scale};
-  run_1d(prob, "nn/attention_dscores", {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, H * Lq, 64);
+  run_1d<shaders::nn_attention_dscores>(prob, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, H * Lq, 64);
   p.mode = 1u;
   uint32_t gx, gy, gz;
   row_grid(H * Lq, Lk, gx, gy, gz);
-  context_of(prob).dispatch(vk::Kernel{"nn/attention_dscores"}, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p,
-                            gx, gy, gz);
+  dispatch<shaders::nn_attention_dscores>(prob, {}, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, gx, gy,
+                                          gz);
 }
 
 }  // namespace trafficloc::tensor::vulkan

@@ -1,14 +1,23 @@
 #pragma once
 // Helpers for recording the tensor kernels on a vk::Context. Buffers are bound whole (offset 0)
 // and views pass their element offsets as push constants, so views need no alignment.
+//
+// Kernels are named by the tags of the generated shader_push_constants.hpp
+// (shaders::nn_unary for shaders/nn/unary.comp), which carry the size of each shader's
+// layout(push_constant) block as glslang reflects it; every dispatch checks its C++ push struct
+// against that size at compile time.
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
+#include <type_traits>
+#include <utility>
+#include <vector>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/tensor/tensor.hpp"
 #include "trafficloc/vk/context.hpp"
+#include "shader_push_constants.hpp"
 
 namespace trafficloc::tensor::vulkan {
 
@@ -40,16 +49,35 @@ inline uint32_t texel_off4(const Tensor& t) {
   return u32(int64_t((std::size_t(t.offset()) * 4 - base_bytes(t, true)) / 16));
 }
 
+// The push struct recorded for Shader must have exactly the size of the shader's block: a
+// larger one would write past it, a smaller one leave members of the block undefined.
+template <class Shader, class Push>
+constexpr void check_push() {
+  static_assert(std::is_trivially_copyable_v<Push>, "push constants must be trivially copyable");
+  static_assert(sizeof(Push) <= 128, "push constants exceed the 128 bytes every Vulkan device has");
+  static_assert(sizeof(Push) == Shader::push_bytes,
+                "push-constant struct does not match the size of its shader's push-constant block");
+}
+
+// Records Shader with specialization constants `spec` over gx x gy x gz workgroups.
+template <class Shader, class Push>
+void dispatch(const Tensor& any, std::vector<uint32_t> spec, std::initializer_list<vk::Binding> bindings,
+              const Push& push, uint32_t gx, uint32_t gy, uint32_t gz) {
+  check_push<Shader, Push>();
+  context_of(any).dispatch(vk::Kernel{Shader::name, std::move(spec)}, bindings, push, gx, gy, gz);
+}
+
 // Records a 1-D dispatch of n invocations (local size `local`), spread over a 2-D grid when
 // the group count exceeds the 65535 that every device supports in x.
-template <class Push>
-void run_1d(const Tensor& any, const char* kernel, std::initializer_list<vk::Binding> bindings,
-            const Push& push, int64_t n, uint32_t local) {
+template <class Shader, class Push>
+void run_1d(const Tensor& any, std::initializer_list<vk::Binding> bindings, const Push& push, int64_t n,
+            uint32_t local) {
+  check_push<Shader, Push>();
   if (n <= 0) return;
   const int64_t groups = (n + local - 1) / local;
   const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, 65535));
   const uint32_t gy = u32((groups + gx - 1) / gx);
-  context_of(any).dispatch(vk::Kernel{kernel}, bindings, push, gx, gy, 1);
+  context_of(any).dispatch(vk::Kernel{Shader::name}, bindings, push, gx, gy, 1);
 }
 
 }  // namespace trafficloc::tensor::vulkan

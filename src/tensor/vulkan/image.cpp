@@ -19,7 +19,7 @@ GeomPush geom(const detail::Kernels::ConvGeom& g) {
 
 void VulkanKernels::im2col(const Tensor& x, const Tensor& cols, const ConvGeom& g) {
   struct { GeomPush g; uint32_t x_off, c_off; } p{geom(g), off(x), off(cols)};
-  run_1d(x, "nn/im2col", {rd(x), wr(cols)}, p, g.N * g.C * g.kh * g.kw * g.Wo, 64);
+  run_1d<shaders::nn_im2col>(x, {rd(x), wr(cols)}, p, g.N * g.C * g.kh * g.kw * g.Wo, 64);
 }
 
 namespace {
@@ -47,7 +47,6 @@ bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tens
     int32_t bias_mode, act;
     int32_t K, Cin, H, W, Wo, stride, pad, KH, KW;
   } p{};
-  static_assert(sizeof(p) <= 128);
   const int64_t Cout = w.dim(0), K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
   const Tensor& bias = b.defined() ? b : w;
   p.M = int32_t(u32(Cout));
@@ -75,14 +74,14 @@ bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tens
   // 8 lanes, 16 output channels x 8 pixels per invocation, K unrolled twice (as the GEMM).
   constexpr uint32_t lanes = 8, tm = 16, tn4 = 2, ku = 2;
   const uint32_t gx = u32((p.N4 + lanes * tn4 - 1) / (lanes * tn4)), gy = u32((Cout + tm - 1) / tm);
-  context_of(x).dispatch(vk::Kernel{"nn/conv2d_implicit", {lanes, tm, tn4, ku}}, {rd(w), rd(x), wr(y), rd(bias)}, p,
-                         gx, gy, u32(g.N));
+  dispatch<shaders::nn_conv2d_implicit>(x, {lanes, tm, tn4, ku}, {rd(w), rd(x), wr(y), rd(bias)}, p,
+                                        gx, gy, u32(g.N));
   return true;
 }
 
 void VulkanKernels::col2im(const Tensor& cols, const Tensor& x, const ConvGeom& g) {
   struct { GeomPush g; uint32_t c_off, x_off; } p{geom(g), off(cols), off(x)};
-  run_1d(x, "nn/col2im", {rd(cols), wr(x)}, p, g.N * g.C * g.W, 64);
+  run_1d<shaders::nn_col2im>(x, {rd(cols), wr(x)}, p, g.N * g.C * g.W, 64);
 }
 
 void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& b,
@@ -94,8 +93,8 @@ void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tenso
   const int64_t groups = (n + 63) / 64;
   const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, 65535));
   // The kernel size is a specialization constant (taps in registers).
-  context_of(x).dispatch(vk::Kernel{"nn/depthwise_conv", {u32(g.kh), u32(g.kw)}}, {rd(x), rd(w), rd(bias), wr(y)}, p,
-                         gx, u32((groups + gx - 1) / gx), 1);
+  dispatch<shaders::nn_depthwise_conv>(x, {u32(g.kh), u32(g.kw)}, {rd(x), rd(w), rd(bias), wr(y)}, p,
+                                       gx, u32((groups + gx - 1) / gx), 1);
 }
 
 void VulkanKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy,
@@ -103,33 +102,35 @@ void VulkanKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, co
                                             const ConvGeom& g) {
   struct { GeomPush g; uint32_t x_off, w_off, gy_off, gx_off, gw_off, mode; } p{
       geom(g), off(x), off(w), off(gy), off(gx), off(gw), 0u};
-  run_1d(x, "nn/depthwise_conv_backward", {rd(x), rd(w), rd(gy), wr(gx), wr(gw)}, p, g.N * g.C * g.H * g.W, 64);
+  run_1d<shaders::nn_depthwise_conv_backward>(x, {rd(x), rd(w), rd(gy), wr(gx), wr(gw)}, p,
+                                              g.N * g.C * g.H * g.W, 64);
   p.mode = 1u;
-  run_1d(x, "nn/depthwise_conv_backward", {rd(x), rd(w), rd(gy), wr(gx), wr(gw)}, p, g.C * g.kh * g.kw, 64);
+  run_1d<shaders::nn_depthwise_conv_backward>(x, {rd(x), rd(w), rd(gy), wr(gx), wr(gw)}, p,
+                                              g.C * g.kh * g.kw, 64);
 }
 
 void VulkanKernels::max_pool2x2(const Tensor& x, const Tensor& y, const Tensor& idx, int64_t P,
                                 int64_t H, int64_t W) {
   struct { uint32_t planes, H, W, x_off, y_off, i_off; } p{u32(P), u32(H), u32(W), off(x), off(y), off(idx)};
-  run_1d(x, "nn/max_pool2x2", {rd(x), wr(y), wr(idx)}, p, P * (H / 2) * (W / 2), 256);
+  run_1d<shaders::nn_max_pool2x2>(x, {rd(x), wr(y), wr(idx)}, p, P * (H / 2) * (W / 2), 256);
 }
 
 void VulkanKernels::max_pool2x2_backward(const Tensor& gy, const Tensor& idx, const Tensor& gx,
                                          int64_t P, int64_t H, int64_t W) {
   struct { uint32_t planes, H, W, gy_off, i_off, gx_off; } p{u32(P), u32(H), u32(W), off(gy), off(idx), off(gx)};
-  run_1d(gy, "nn/max_pool2x2_backward", {rd(gy), rd(idx), wr(gx)}, p, P * H * W, 256);
+  run_1d<shaders::nn_max_pool2x2_backward>(gy, {rd(gy), rd(idx), wr(gx)}, p, P * H * W, 256);
 }
 
 void VulkanKernels::upsample2x(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W,
                                bool half_pixel) {
   struct { uint32_t planes, H, W, x_off, y_off, half_pixel; } p{u32(P), u32(H), u32(W), off(x), off(y), half_pixel};
-  run_1d(x, "nn/upsample2x", {rd(x), wr(y)}, p, P * 4 * H * W, 256);
+  run_1d<shaders::nn_upsample2x>(x, {rd(x), wr(y)}, p, P * 4 * H * W, 256);
 }
 
 void VulkanKernels::upsample2x_backward(const Tensor& gy, const Tensor& gx, int64_t P, int64_t H,
                                         int64_t W, bool half_pixel) {
   struct { uint32_t planes, H, W, gy_off, gx_off, half_pixel; } p{u32(P), u32(H), u32(W), off(gy), off(gx), half_pixel};
-  run_1d(gy, "nn/upsample2x_backward", {rd(gy), wr(gx)}, p, P * H * W, 256);
+  run_1d<shaders::nn_upsample2x_backward>(gy, {rd(gy), wr(gx)}, p, P * H * W, 256);
 }
 
 void VulkanKernels::pad2d(const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W,
@@ -137,7 +138,7 @@ void VulkanKernels::pad2d(const Tensor& x, const Tensor& y, int64_t P, int64_t H
   TL_CHECK(std::abs(top) < (int64_t(1) << 31) && std::abs(left) < (int64_t(1) << 31), "pad2d: offset too large");
   struct { uint32_t planes, H, W, Ho, Wo; int32_t top, left; uint32_t x_off, y_off; } p{
       u32(P), u32(H), u32(W), u32(Ho), u32(Wo), int32_t(top), int32_t(left), off(x), off(y)};
-  run_1d(x, "nn/pad2d", {rd(x), wr(y)}, p, P * Ho * Wo, 256);
+  run_1d<shaders::nn_pad2d>(x, {rd(x), wr(y)}, p, P * Ho * Wo, 256);
 }
 
 }  // namespace trafficloc::tensor::vulkan

@@ -7,7 +7,7 @@ namespace trafficloc::tensor::vulkan {
 void VulkanKernels::gather_rows(const Tensor& x, const Tensor& index, const Tensor& y, int64_t M,
                                 int64_t C) {
   struct { uint32_t M, C, x_off, i_off, y_off; } p{u32(M), u32(C), off(x), off(index), off(y)};
-  run_1d(x, "nn/gather_rows", {rd(x), rd(index), wr(y)}, p, M * C, 256);
+  run_1d<shaders::nn_gather_rows>(x, {rd(x), rd(index), wr(y)}, p, M * C, 256);
 }
 
 void VulkanKernels::gather_rows_backward(const Tensor& gy, const Tensor& offsets,
@@ -15,7 +15,7 @@ void VulkanKernels::gather_rows_backward(const Tensor& gy, const Tensor& offsets
                                          int64_t C) {
   struct { uint32_t R, C, gy_off, o_off, p_off, gx_off; } p{
       u32(R), u32(C), off(gy), off(offsets), off(positions), off(gx)};
-  run_1d(gy, "nn/gather_rows_backward", {rd(gy), rd(offsets), rd(positions), wr(gx)}, p, R * C, 256);
+  run_1d<shaders::nn_gather_rows_backward>(gy, {rd(gy), rd(offsets), rd(positions), wr(gx)}, p, R * C, 256);
 }
 
 void VulkanKernels::scatter_rows(bool max, const Tensor& x, const Tensor& offsets,
@@ -23,7 +23,7 @@ void VulkanKernels::scatter_rows(bool max, const Tensor& x, const Tensor& offset
                                  int64_t G, int64_t C) {
   struct { uint32_t G, C, x_off, o_off, m_off, y_off, a_off, is_max; } p{
       u32(G), u32(C), off(x), off(offsets), off(members), off(y), off(argmax), max ? 1u : 0u};
-  run_1d(x, "nn/scatter_rows", {rd(x), rd(offsets), rd(members), wr(y), wr(argmax)}, p, G * C, 64);
+  run_1d<shaders::nn_scatter_rows>(x, {rd(x), rd(offsets), rd(members), wr(y), wr(argmax)}, p, G * C, 64);
 }
 
 void VulkanKernels::scatter_rows_backward(bool max, const Tensor& gy, const Tensor& group_of_row,
@@ -31,7 +31,7 @@ void VulkanKernels::scatter_rows_backward(bool max, const Tensor& gy, const Tens
                                           const Tensor& gx, int64_t R, int64_t C) {
   struct { uint32_t R, C, gy_off, g_off, o_off, a_off, gx_off, is_max; } p{
       u32(R), u32(C), off(gy), off(group_of_row), off(offsets), off(argmax), off(gx), max ? 1u : 0u};
-  run_1d(gy, "nn/scatter_rows_backward", {rd(gy), rd(group_of_row), rd(offsets), rd(argmax), wr(gx)}, p,
+  run_1d<shaders::nn_scatter_rows_backward>(gy, {rd(gy), rd(group_of_row), rd(offsets), rd(argmax), wr(gx)}, p,
          R * C, 256);
 }
 
@@ -41,7 +41,7 @@ void VulkanKernels::window_soft_argmax(const Tensor& s, const Tensor& y, const T
   struct { uint32_t M, H, W, radius, s_off, y_off, c_off, gy_off, gs_off, mode; float inv_t; } p{
       u32(M), u32(H), u32(W), u32(radius), off(s), off(y), off(centre), off(y), off(s), 0u, inv_temperature};
   // Unused backward bindings point at the forward's own buffers.
-  run_1d(s, "match/window_soft_argmax", {rd(s), rw(y), rw(centre), rd(y), wr(y)}, p, M, 16);
+  run_1d<shaders::match_window_soft_argmax>(s, {rd(s), rw(y), rw(centre), rd(y), wr(y)}, p, M, 16);
 }
 
 void VulkanKernels::window_soft_argmax_backward(const Tensor& s, const Tensor& centre,
@@ -50,7 +50,7 @@ void VulkanKernels::window_soft_argmax_backward(const Tensor& s, const Tensor& c
                                                 int64_t radius, float inv_temperature) {
   struct { uint32_t M, H, W, radius, s_off, y_off, c_off, gy_off, gs_off, mode; float inv_t; } p{
       u32(M), u32(H), u32(W), u32(radius), off(s), off(y), off(centre), off(gy), off(gs), 1u, inv_temperature};
-  run_1d(s, "match/window_soft_argmax", {rd(s), rw(y), rw(centre), rd(gy), wr(gs)}, p, M, 16);
+  run_1d<shaders::match_window_soft_argmax>(s, {rd(s), rw(y), rw(centre), rd(gy), wr(gs)}, p, M, 16);
 }
 
 }  // namespace trafficloc::tensor::vulkan

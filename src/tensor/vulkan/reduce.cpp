@@ -9,7 +9,7 @@ void VulkanKernels::reduce(ReduceOp op, const Tensor& x, int64_t outer, int64_t 
   const Tensor& idx = argmax.defined() ? argmax : y;
   struct { uint32_t outer, n, inner, x_off, y_off, i_off, op; } p{
       u32(outer), u32(n), u32(inner), off(x), off(y), off(idx), uint32_t(op)};
-  run_1d(x, "nn/reduce", {rd(x), wr(y), wr(idx)}, p, outer * inner, 64);
+  run_1d<shaders::nn_reduce>(x, {rd(x), wr(y), wr(idx)}, p, outer * inner, 64);
 }
 
 void VulkanKernels::reduce_backward(ReduceOp op, const Tensor& gy, const Tensor& argmax,
@@ -17,19 +17,19 @@ void VulkanKernels::reduce_backward(ReduceOp op, const Tensor& gy, const Tensor&
   const Tensor& idx = argmax.defined() ? argmax : gy;
   struct { uint32_t outer, n, inner, gy_off, i_off, gx_off, op; } p{
       u32(outer), u32(n), u32(inner), off(gy), off(idx), off(gx), uint32_t(op)};
-  run_1d(gy, "nn/reduce_backward", {rd(gy), rd(idx), wr(gx)}, p, outer * n * inner, 256);
+  run_1d<shaders::nn_reduce_backward>(gy, {rd(gy), rd(idx), wr(gx)}, p, outer * n * inner, 256);
 }
 
 void VulkanKernels::softmax(bool log, const Tensor& x, const Tensor& y, int64_t rows, int64_t cols) {
   struct { uint32_t rows, cols, x_off, y_off, log_out; } p{u32(rows), u32(cols), off(x), off(y), log ? 1u : 0u};
-  run_1d(x, "nn/softmax", {rd(x), wr(y)}, p, rows, 64);
+  run_1d<shaders::nn_softmax>(x, {rd(x), wr(y)}, p, rows, 64);
 }
 
 void VulkanKernels::softmax_backward(bool log, const Tensor& y, const Tensor& gy, const Tensor& gx,
                                      int64_t rows, int64_t cols) {
   struct { uint32_t rows, cols, y_off, gy_off, gx_off, log_out; } p{
       u32(rows), u32(cols), off(y), off(gy), off(gx), log ? 1u : 0u};
-  run_1d(y, "nn/softmax_backward", {rd(y), rd(gy), wr(gx)}, p, rows, 64);
+  run_1d<shaders::nn_softmax_backward>(y, {rd(y), rd(gy), wr(gx)}, p, rows, 64);
 }
 
 void VulkanKernels::layer_norm(const Tensor& x, const Tensor& gamma, const Tensor& beta, float eps,
@@ -37,7 +37,7 @@ void VulkanKernels::layer_norm(const Tensor& x, const Tensor& gamma, const Tenso
                                int64_t rows, int64_t cols) {
   struct { uint32_t rows, cols, x_off, g_off, b_off, y_off, m_off, r_off; float eps; } p{
       u32(rows), u32(cols), off(x), off(gamma), off(beta), off(y), off(mean), off(rstd), eps};
-  run_1d(x, "nn/layer_norm", {rd(x), rd(gamma), rd(beta), wr(y), wr(mean), wr(rstd)}, p, rows, 64);
+  run_1d<shaders::nn_layer_norm>(x, {rd(x), rd(gamma), rd(beta), wr(y), wr(mean), wr(rstd)}, p, rows, 64);
 }
 
 void VulkanKernels::layer_norm_backward(const Tensor& x, const Tensor& gamma, const Tensor& mean,
@@ -46,10 +46,10 @@ void VulkanKernels::layer_norm_backward(const Tensor& x, const Tensor& gamma, co
                                         int64_t cols) {
   struct { uint32_t rows, cols, x_off, g_off, m_off, r_off, gy_off, gx_off, gg_off, gb_off, mode; } p{
       u32(rows), u32(cols), off(x), off(gamma), off(mean), off(rstd), off(gy), off(gx), off(ggamma), off(gbeta), 0u};
-  run_1d(x, "nn/layer_norm_backward",
+  run_1d<shaders::nn_layer_norm_backward>(x,
          {rd(x), rd(gamma), rd(mean), rd(rstd), rd(gy), wr(gx), wr(ggamma), wr(gbeta)}, p, rows, 64);
   p.mode = 1u;
-  run_1d(x, "nn/layer_norm_backward",
+  run_1d<shaders::nn_layer_norm_backward>(x,
          {rd(x), rd(gamma), rd(mean), rd(rstd), rd(gy), wr(gx), wr(ggamma), wr(gbeta)}, p, cols, 64);
 }
 
@@ -57,7 +57,7 @@ void VulkanKernels::l2_normalize(const Tensor& x, const Tensor& y, const Tensor&
                                  int64_t outer, int64_t n, int64_t inner, float eps) {
   struct { uint32_t outer, n, inner, x_off, y_off, n_off; float eps; } p{
       u32(outer), u32(n), u32(inner), off(x), off(y), off(norm), eps};
-  run_1d(x, "nn/l2_normalize", {rd(x), wr(y), wr(norm)}, p, outer * inner, 64);
+  run_1d<shaders::nn_l2_normalize>(x, {rd(x), wr(y), wr(norm)}, p, outer * inner, 64);
 }
 
 void VulkanKernels::l2_normalize_backward(const Tensor& y, const Tensor& norm, const Tensor& gy,
@@ -65,7 +65,7 @@ void VulkanKernels::l2_normalize_backward(const Tensor& y, const Tensor& norm, c
                                           int64_t inner) {
   struct { uint32_t outer, n, inner, y_off, n_off, gy_off, gx_off; } p{
       u32(outer), u32(n), u32(inner), off(y), off(norm), off(gy), off(gx)};
-  run_1d(y, "nn/l2_normalize_backward", {rd(y), rd(norm), rd(gy), wr(gx)}, p, outer * inner, 64);
+  run_1d<shaders::nn_l2_normalize_backward>(y, {rd(y), rd(norm), rd(gy), wr(gx)}, p, outer * inner, 64);
 }
 
 }  // namespace trafficloc::tensor::vulkan
