@@ -177,7 +177,8 @@ TEST(VulkanOps, OneSubmitPerForward) {
   for (int i = 0; i < 5; ++i) y = relu(scale(y, 2.f));
   const uint64_t before_download = be.context().submit_count();
   std::vector<float> out = y.to_host();
-  EXPECT_LE(before_download - submits, 1u);
+  EXPECT_EQ(before_download, submits);                      // recording only, nothing submitted
+  EXPECT_EQ(be.context().submit_count() - submits, 1u);    // the download submits it all at once
   EXPECT_GE(be.context().dispatch_count() - dispatches, 13u);  // every op ran as a kernel
   EXPECT_NEAR(out[0], 0.1f * 32.f, 1e-4);
 }
