@@ -1,5 +1,6 @@
 #include "trafficloc/io/dataset_format.hpp"
 
+#include <cmath>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -39,11 +40,31 @@ Pose pose_from(const json& j, const std::string& where) {
       m(r, c) = j[r][c].get<double>();
     }
   }
+  // A transposed (column-major) matrix keeps a valid rotation block, so the last row is what
+  // tells it apart: it must be exactly [0 0 0 1] (up to rounding).
+  TL_CHECK(std::abs(m(3, 0)) < 1e-9 && std::abs(m(3, 1)) < 1e-9 && std::abs(m(3, 2)) < 1e-9 &&
+               std::abs(m(3, 3) - 1) < 1e-9,
+           where << ": T_cam_world's last row is [" << m(3, 0) << " " << m(3, 1) << " " << m(3, 2)
+                 << " " << m(3, 3) << "], not [0 0 0 1] (a transposed, column-major matrix?)");
   const Pose p = Pose::from_matrix(m);
   TL_CHECK((p.R * p.R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-6 && p.R.determinant() > 0,
            where << ": T_cam_world's rotation is not a rotation");
   return p;
 }
+
+// The recorded camera centre must be the centre of T_cam_world, -R^T t. The generator writes
+// both from the same pose with full double precision; 1 mm leaves room for rounded files.
+constexpr double kPositionTolerance = 1e-3;  // m
+
+void check_position(const Pose& T, const Eigen::Vector3d& position, const std::string& where) {
+  const Eigen::Vector3d c = T.centre();
+  const double d = (c - position).norm();
+  TL_CHECK(d <= kPositionTolerance,
+           where << ": position [" << position.x() << " " << position.y() << " " << position.z()
+                 << "] is " << d << " m from the centre of T_cam_world, -R^T t = [" << c.x() << " "
+                 << c.y() << " " << c.z() << "]");
+}
+
 
 json vec_json(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 json vec_json(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
@@ -184,8 +205,9 @@ IntersectionRecord read_intersection_record(const std::string& path) {
   r.lidar_drive_m = field<double>(m, "drive_length_m", path);
   for (const auto& im : field<json>(j, "images", path)) {
     ImageRecord rec;
-    const std::string where = path + " image " + std::to_string(r.images.size());
+    std::string where = path + " image " + std::to_string(r.images.size());
     rec.image = field<std::string>(im, "image", where);
+    where += " (" + rec.image + ")";
     rec.depth = field<std::string>(im, "depth", where);
     rec.split = field<std::string>(im, "split", where);
     rec.index = field<int>(im, "index", where);
@@ -196,6 +218,7 @@ IntersectionRecord read_intersection_record(const std::string& path) {
     TL_CHECK(rec.K.valid(), where << ": invalid intrinsics");
     rec.T_cam_world = pose_from(field<json>(im, "T_cam_world", where), where);
     rec.position = vec_from<Eigen::Vector3d>(field<json>(im, "position", where), where);
+    check_position(rec.T_cam_world, rec.position, where);
     rec.height = field<double>(im, "height", where);
     rec.yaw_deg = field<double>(im, "yaw_deg", where);
     rec.pitch_deg = field<double>(im, "pitch_deg", where);

@@ -2,5 +2,5 @@ trafficloc_add_test(test_io
   SOURCES
     test_image_io.cpp
     test_dataset_format.cpp
-  LIBS trafficloc::io
+  LIBS trafficloc::io nlohmann_json::nlohmann_json
   LABELS io)

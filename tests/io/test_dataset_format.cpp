@@ -2,7 +2,9 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/io/dataset.hpp"
@@ -133,6 +135,81 @@ TEST(DatasetFormat, MalformedFilesGiveClearErrors) {
   bad.images[1].K.fx = 0;
   write_intersection_record((dir / "l.json").string(), bad);
   EXPECT_THROW(read_intersection_record((dir / "l.json").string()), Error);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// Writes the sample record, lets `edit` change image 1 of its JSON, and reads it back: the
+// loader's error message, or "" when it loads.
+std::string load_edited(const std::string& name, const std::function<void(nlohmann::json&)>& edit) {
+  const fs::path dir = temp_dir(name);
+  const std::string path = (dir / "intersection.json").string();
+  write_intersection_record(path, sample_record());
+  nlohmann::json j;
+  std::ifstream(path) >> j;
+  edit(j["images"][1]);
+  std::ofstream(path) << j.dump(1);
+  std::string message;
+  try {
+    read_intersection_record(path);
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  fs::remove_all(dir);
+  return message;
+}
+
+bool contains(const std::string& s, const std::string& part) { return s.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST(DatasetFormat, TransposedPoseIsRefused) {
+  // Column-major T_cam_world: the rotation block stays a rotation (R^T), so only the last row
+  // and the recorded position can tell.
+  const std::string m = load_edited("transposed", [](nlohmann::json& im) {
+    nlohmann::json& T = im["T_cam_world"];
+    nlohmann::json t = T;
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) T[r][c] = t[c][r];
+  });
+  EXPECT_TRUE(contains(m, "image 1 (images/train_0001.png)")) << m;
+  EXPECT_TRUE(contains(m, "last row")) << m;
+  EXPECT_EQ(m.find('\n'), std::string::npos) << m;
+}
+
+TEST(DatasetFormat, PoseWithABadLastRowIsRefused) {
+  const std::string m = load_edited("lastrow", [](nlohmann::json& im) { im["T_cam_world"][3][3] = 2.0; });
+  EXPECT_TRUE(contains(m, "image 1")) << m;
+  EXPECT_TRUE(contains(m, "not [0 0 0 1]")) << m;
+  const std::string m2 = load_edited("lastrow2", [](nlohmann::json& im) { im["T_cam_world"][3][0] = 0.25; });
+  EXPECT_TRUE(contains(m2, "not [0 0 0 1]")) << m2;
+}
+
+TEST(DatasetFormat, PositionThatIsNotTheCameraCentreIsRefused) {
+  // The pose stays valid; only the recorded centre moves 5 cm.
+  const std::string m = load_edited("position", [](nlohmann::json& im) {
+    im["position"][0] = im["position"][0].get<double>() + 0.05;
+  });
+  EXPECT_TRUE(contains(m, "image 1 (images/train_0001.png)")) << m;
+  EXPECT_TRUE(contains(m, "position")) << m;
+  EXPECT_TRUE(contains(m, "-R^T t")) << m;
+  // The centre of the sample pose is not the origin, so a position of zero is refused as well.
+  EXPECT_TRUE(contains(load_edited("zero", [](nlohmann::json& im) { im["position"] = {0, 0, 0}; }), "position"));
+}
+
+TEST(DatasetFormat, ConsistentPoseAndPositionLoad) {
+  // Unchanged, and with the position rounded to 0.1 mm as a hand-written file might be.
+  EXPECT_EQ(load_edited("good", [](nlohmann::json&) {}), "");
+  EXPECT_EQ(load_edited("rounded", [](nlohmann::json& im) {
+              for (auto& v : im["position"]) v = std::round(v.get<double>() * 1e4) / 1e4;
+            }),
+            "");
+  // The loaded position is the camera centre the pose implies.
+  const fs::path dir = temp_dir("centre");
+  write_intersection_record((dir / "i.json").string(), sample_record());
+  const IntersectionRecord r = read_intersection_record((dir / "i.json").string());
+  for (const auto& im : r.images) EXPECT_LT((im.position - im.T_cam_world.centre()).norm(), 1e-12);
   fs::remove_all(dir);
 }
 
