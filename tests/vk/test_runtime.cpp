@@ -2,7 +2,9 @@
 // the staging path, profiling, the validation messenger, device selection errors.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
+#include <future>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <cstring>
@@ -12,6 +14,8 @@
 #include "trafficloc/vk/shader_registry.hpp"
 #include "trafficloc/vk/validation.hpp"
 #include "trafficloc/vk/vulkan_backend.hpp"
+#include "vk/context_impl.hpp"
+#include "vk/loader.hpp"
 
 namespace trafficloc::vk {
 namespace {
@@ -100,20 +104,90 @@ TEST(Runtime, SubAllocatesFromBlocks) {
   EXPECT_LT(be.context().memory_in_use_bytes(), in_use);
 }
 
-TEST(Runtime, OverlapsHostWorkWithDeviceWork) {
+// A host-signalled event that recorded work waits on: the device cannot finish that work before
+// the host sets it, whatever the timing.
+class HostGate {
+ public:
+  explicit HostGate(Context& ctx) : ctx_(ctx) {
+    auto& I = ctx.impl();
+    auto get = [&](const char* name) {
+      auto f = api().vkGetInstanceProcAddr(I.instance->handle(), name);
+      EXPECT_NE(f, nullptr) << name;
+      return f;
+    };
+    create_ = reinterpret_cast<PFN_vkCreateEvent>(get("vkCreateEvent"));
+    destroy_ = reinterpret_cast<PFN_vkDestroyEvent>(get("vkDestroyEvent"));
+    set_ = reinterpret_cast<PFN_vkSetEvent>(get("vkSetEvent"));
+    cmd_wait_ = reinterpret_cast<PFN_vkCmdWaitEvents>(get("vkCmdWaitEvents"));
+    VkEventCreateInfo ci{};
+    ci.sType = VK_STRUCTURE_TYPE_EVENT_CREATE_INFO;
+    EXPECT_EQ(create_(I.device, &ci, nullptr, &event_), VK_SUCCESS);
+  }
+  ~HostGate() {
+    open();  // never leave the device waiting
+    ctx_.finish();
+    destroy_(ctx_.impl().device, event_, nullptr);
+  }
+  // Records, into the batch being recorded, a wait until open() is called.
+  void record_wait() {
+    Batch& b = ctx_.impl().batch();
+    VkMemoryBarrier mb{};
+    mb.sType = VK_STRUCTURE_TYPE_MEMORY_BARRIER;
+    mb.srcAccessMask = VK_ACCESS_HOST_WRITE_BIT;
+    mb.dstAccessMask = VK_ACCESS_SHADER_READ_BIT | VK_ACCESS_SHADER_WRITE_BIT;
+    cmd_wait_(b.cmd, 1, &event_, VK_PIPELINE_STAGE_HOST_BIT, VK_PIPELINE_STAGE_COMPUTE_SHADER_BIT, 1,
+              &mb, 0, nullptr, 0, nullptr);
+    b.empty = false;
+  }
+  void open() {
+    if (!opened_) EXPECT_EQ(set_(ctx_.impl().device, event_), VK_SUCCESS);
+    opened_ = true;
+  }
+
+ private:
+  Context& ctx_;
+  PFN_vkCreateEvent create_ = nullptr;
+  PFN_vkDestroyEvent destroy_ = nullptr;
+  PFN_vkSetEvent set_ = nullptr;
+  PFN_vkCmdWaitEvents cmd_wait_ = nullptr;
+  VkEvent event_ = VK_NULL_HANDLE;
+  bool opened_ = false;
+};
+
+TEST(Runtime, FlushReturnsBeforeTheDeviceFinishes) {
+  // The submitted GEMM waits on an event only the host sets, after flush() has returned: a
+  // flush() that waited for its work would never return (the watchdog below turns that into a
+  // failure instead of a hang), and done() must say "not yet" until the host opens the gate.
   VulkanBackend be;
-  const int64_t n = 256;
+  const int64_t n = 64;
   std::vector<float> a = iota_floats(size_t(n * n));
-  auto A = be.allocate(a.size() * 4), C = be.allocate(a.size() * 4);
+  std::vector<float> eye(size_t(n * n), 0.f);
+  for (int64_t i = 0; i < n; ++i) eye[size_t(i * n + i)] = 1.f;
+  auto A = be.allocate(a.size() * 4), I = be.allocate(eye.size() * 4), C = be.allocate(a.size() * 4);
   be.upload(A, a.data(), a.size() * 4);
-  GemmDesc d{.M = n, .N = n, .K = n};
-  be.gemm(d, A, A, C);
-  const Ticket t = be.context().flush();
+  be.upload(I, eye.data(), eye.size() * 4);
+  be.finish();
+  HostGate gate(be.context());
+  gate.record_wait();
+  be.gemm({.M = n, .N = n, .K = n}, A, I, C);
+  std::future<Ticket> flushed = std::async(std::launch::async, [&] { return be.context().flush(); });
+  const bool returned = flushed.wait_for(std::chrono::seconds(60)) == std::future_status::ready;
+  EXPECT_TRUE(returned) << "flush() blocked until the device finished";
+  if (!returned) {
+    gate.open();
+    flushed.wait();
+    return;
+  }
+  const Ticket t = flushed.get();
   EXPECT_GT(t, 0u);
-  volatile double host_work = 0;  // the host computes while the device runs
-  for (int i = 0; i < 100000; ++i) host_work = host_work + i;
+  EXPECT_FALSE(be.context().done(t)) << "the device ran past an event the host has not set";
+  EXPECT_FALSE(be.context().done(t)) << "done() must not wait either";
+  gate.open();
   be.context().wait(t);
   EXPECT_TRUE(be.context().done(t));
+  std::vector<float> got(a.size());
+  be.download(C, got.data(), got.size() * 4);
+  EXPECT_EQ(got, a);  // A * I, computed after the gate opened
 }
 
 TEST(Runtime, ProfilerTimesEveryDispatch) {
