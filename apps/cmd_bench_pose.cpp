@@ -1,7 +1,9 @@
 // `trafficloc bench pose`: robust PnP on seeded synthetic problems (1000 matches, 1 px noise,
 // 30/60/90 % outliers) for the project's solvers side by side with OpenCV's solvePnPRansac
-// called with its defaults, plus farthest point sampling of 20480 points against PCL's
-// FarthestPointSampling on the same cloud.
+// called with its defaults; dense problems as a dense map gives (100,000 correct matches plus
+// as many outliers, and 20,000 correct among 200,000 matches) for the project's solvers; plus
+// farthest point sampling of 20480 points against PCL's FarthestPointSampling on the same cloud.
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -26,9 +28,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 struct MethodRow {
   std::string method;
-  double outliers = 0;
+  int matches = 0;
+  double outliers = 0, noise = 0;
   int problems = 0, successes = 0;
   double median_rre_deg = 0, median_rte_m = 0, median_ms = 0;
+  double max_rre_deg = 0, max_rte_m = 0;  // the worst problem
   double median_focal_error_pct = -1;  // unknown-focal rows only
 };
 
@@ -36,14 +40,12 @@ struct MethodRow {
 bool success(const PoseErrors& e) { return e.rre_euler_deg < 1.0 && e.rte_m < 0.1; }
 
 template <class Solve>
-MethodRow run_method(const std::string& name, double outliers, int problems, std::uint64_t seed,
-                     Solve solve) {
-  MethodRow row{name, outliers, problems};
+MethodRow run_method(const std::string& name, const SyntheticPnpOptions& setup, int problems,
+                     std::uint64_t seed, Solve solve) {
+  MethodRow row{name, setup.matches, setup.outlier_ratio, setup.pixel_noise, problems};
   std::vector<double> rre, rte, ms, focal_err;
   for (int k = 0; k < problems; ++k) {
-    const auto p = make_synthetic_pnp_problem(
-        {.matches = 1000, .outlier_ratio = outliers, .pixel_noise = 1.0},
-        seed + std::uint64_t(k));
+    const auto p = make_synthetic_pnp_problem(setup, seed + std::uint64_t(k));
     const double t0 = now_ms();
     const PoseEstimate e = solve(p, seed + std::uint64_t(k));
     ms.push_back(now_ms() - t0);
@@ -61,6 +63,8 @@ MethodRow run_method(const std::string& name, double outliers, int problems, std
   }
   row.median_rre_deg = median(rre);
   row.median_rte_m = median(rte);
+  row.max_rre_deg = *std::max_element(rre.begin(), rre.end());
+  row.max_rte_m = *std::max_element(rte.begin(), rte.end());
   row.median_ms = median(ms);
   if (name.find("unknown focal") != std::string::npos) row.median_focal_error_pct = median(focal_err);
   return row;
@@ -90,54 +94,90 @@ FpsRow time_fps(const std::vector<Eigen::Vector3f>& cloud, int centres, int reps
   return row;
 }
 
-std::string num(double v, const char* fmt) { return std::isfinite(v) ? format(fmt, v) : "inf"; }
+PoseEstimate lo_ransac(const SyntheticPnpProblem& p, std::uint64_t s) {
+  return estimate_pose(p.pixels, p.points, p.K, {.estimator = PnpEstimator::lo_ransac, .seed = s});
+}
+
+PoseEstimate epnp_ransac(const SyntheticPnpProblem& p, std::uint64_t s) {
+  return estimate_pose(p.pixels, p.points, p.K, {.estimator = PnpEstimator::opencv_epnp, .seed = s});
+}
+
+PoseEstimate unknown_focal(const SyntheticPnpProblem& p, std::uint64_t s) {
+  FocalSearchOptions fo;
+  fo.pnp.seed = s;
+  return estimate_pose_unknown_focal(p.pixels, p.points, p.K.width, p.K.height, fo).pose;
+}
+
+std::string cell(double v, const char* fmt) { return std::isfinite(v) ? format(fmt, v) : "inf"; }
+
+void print_table(const std::vector<MethodRow>& rows) {
+  std::cout << format("| %7s | %-8s | %5s | %-38s | %8s | %7s | %10s | %10s | %10s | %10s | %9s | %9s |\n",
+                      "matches", "outliers", "noise", "method", "problems", "success", "med RRE deg",
+                      "max RRE deg", "med RTE m", "max RTE m", "median ms", "focal err");
+  std::cout << "|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const auto& r : rows)
+    std::cout << format("| %7d | %7.0f%% | %5.1f | %-38s | %8d | %6.0f%% | %10s | %10s | %10s | %10s | %9.1f | %9s |\n",
+                        r.matches, 100 * r.outliers, r.noise, r.method.c_str(), r.problems,
+                        100.0 * r.successes / r.problems, cell(r.median_rre_deg, "%.5f").c_str(),
+                        cell(r.max_rre_deg, "%.5f").c_str(), cell(r.median_rte_m, "%.5f").c_str(),
+                        cell(r.max_rte_m, "%.5f").c_str(), r.median_ms,
+                        r.median_focal_error_pct < 0
+                            ? "-"
+                            : (cell(r.median_focal_error_pct, "%.3f") + "%").c_str());
+}
 
 int run_bench_pose(const Args& args) {
   ArgParser parser(
       "trafficloc bench pose [options]",
       {{"problems", "synthetic problems per outlier ratio", true, "20"},
        {"focal-problems", "problems per ratio for the unknown-focal solver (0: skip)", true, "5"},
+       {"dense-problems", "dense problems per case (0: skip the dense cases)", true, "3"},
+       {"dense-focal-problems", "dense problems for the unknown-focal solver (0: skip)", true, "1"},
+       {"dense-matches", "correct matches of the dense 50 % outlier case", true, "100000"},
        {"seed", "seed of the first problem", true, "1"},
        {"fps-reps", "repetitions of each FPS timing (median reported)", true, "5"},
        {"json", "print JSON instead of tables", false, ""}});
   if (!parser.parse(args)) return 0;
   const int problems = parser.get_int("problems");
   const int focal_problems = parser.get_int("focal-problems");
+  const int dense_problems = parser.get_int("dense-problems");
+  const int dense_focal_problems = parser.get_int("dense-focal-problems");
+  const int dense_matches = parser.get_int("dense-matches");
   const int reps = parser.get_int("fps-reps");
   const int seed_arg = parser.get_int("seed");
-  if (problems < 1 || focal_problems < 0 || reps < 1 || seed_arg < 0)
-    throw UsageError("--problems and --fps-reps must be >= 1, --focal-problems and --seed >= 0");
+  if (problems < 1 || focal_problems < 0 || dense_problems < 0 || dense_focal_problems < 0 ||
+      dense_matches < 10 || reps < 1 || seed_arg < 0)
+    throw UsageError("--problems and --fps-reps must be >= 1, --dense-matches >= 10, "
+                     "--focal-problems, --dense-problems, --dense-focal-problems and --seed >= 0");
   const auto seed = std::uint64_t(seed_arg);
   const bool json = parser.has("json");
 
   std::vector<MethodRow> rows;
   for (double outliers : {0.3, 0.6, 0.9}) {
-    rows.push_back(run_method("trafficloc LO-RANSAC (P3P) + LM", outliers, problems, seed,
-                              [](const SyntheticPnpProblem& p, std::uint64_t s) {
-                                return estimate_pose(p.pixels, p.points, p.K,
-                                                     {.estimator = PnpEstimator::lo_ransac,
-                                                      .seed = s});
-                              }));
-    rows.push_back(run_method("trafficloc EPnP-RANSAC (OpenCV) + LM", outliers, problems, seed,
-                              [](const SyntheticPnpProblem& p, std::uint64_t s) {
-                                return estimate_pose(p.pixels, p.points, p.K,
-                                                     {.estimator = PnpEstimator::opencv_epnp,
-                                                      .seed = s});
-                              }));
-    rows.push_back(run_method("OpenCV solvePnPRansac, defaults", outliers, problems, seed,
+    const SyntheticPnpOptions setup{.matches = 1000, .outlier_ratio = outliers, .pixel_noise = 1.0};
+    rows.push_back(run_method("trafficloc LO-RANSAC (P3P) + LM", setup, problems, seed, lo_ransac));
+    rows.push_back(run_method("trafficloc EPnP-RANSAC (OpenCV) + LM", setup, problems, seed, epnp_ransac));
+    rows.push_back(run_method("OpenCV solvePnPRansac, defaults", setup, problems, seed,
                               [](const SyntheticPnpProblem& p, std::uint64_t s) {
                                 return estimate_pose_opencv_defaults(p.pixels, p.points, p.K, s);
                               }));
     if (focal_problems > 0)
-      rows.push_back(run_method("trafficloc unknown focal", outliers, focal_problems, seed,
-                                [](const SyntheticPnpProblem& p, std::uint64_t s) {
-                                  FocalSearchOptions fo;
-                                  fo.pnp.seed = s;
-                                  return estimate_pose_unknown_focal(p.pixels, p.points,
-                                                                     p.K.width, p.K.height, fo)
-                                      .pose;
-                                }));
+      rows.push_back(run_method("trafficloc unknown focal", setup, focal_problems, seed, unknown_focal));
   }
+
+  // Dense matches: every correct match paired with an outlier (50 %), and a tenth as many
+  // correct matches among as many matches in all (90 %); 1 px noise, and 4 px, where many correct
+  // matches sit near the 8 px threshold.
+  std::vector<MethodRow> dense_rows;
+  if (dense_problems > 0)
+    for (double noise : {1.0, 4.0}) {
+      const SyntheticPnpOptions half{.matches = 2 * dense_matches, .outlier_ratio = 0.5, .pixel_noise = noise};
+      const SyntheticPnpOptions tenth{.matches = 2 * dense_matches, .outlier_ratio = 0.9, .pixel_noise = noise};
+      dense_rows.push_back(run_method("trafficloc LO-RANSAC (P3P) + LM", half, dense_problems, seed, lo_ransac));
+      dense_rows.push_back(run_method("trafficloc LO-RANSAC (P3P) + LM", tenth, dense_problems, seed, lo_ransac));
+      if (dense_focal_problems > 0 && noise == 1.0)
+        dense_rows.push_back(run_method("trafficloc unknown focal", half, dense_focal_problems, seed, unknown_focal));
+    }
 
   // FPS on a tile-like cloud: 20480 points in a 50 m x 50 m x 10 m box.
   std::mt19937 rng(static_cast<unsigned>(seed));
@@ -148,21 +188,29 @@ int run_bench_pose(const Args& args) {
 
   if (json) {
     nlohmann::json out;
-    out["pnp"] = nlohmann::json::array();
-    for (const auto& r : rows) {
-      nlohmann::json j = {{"method", r.method},
-                          {"outlier_ratio", r.outliers},
-                          {"problems", r.problems},
-                          {"success_rate", double(r.successes) / r.problems},
-                          {"median_rre_deg", std::isfinite(r.median_rre_deg) ? r.median_rre_deg : -1},
-                          {"median_rte_m", std::isfinite(r.median_rte_m) ? r.median_rte_m : -1},
-                          {"median_time_ms", r.median_ms}};
-      if (r.median_focal_error_pct >= 0)
-        j["median_focal_error_pct"] =
-            std::isfinite(r.median_focal_error_pct) ? r.median_focal_error_pct : -1;
-      out["pnp"].push_back(j);
-    }
-    out["pnp_setup"] = {{"matches", 1000}, {"pixel_noise", 1.0}, {"image", "1920x1080, hfov 90"},
+    auto finite = [](double v) { return std::isfinite(v) ? v : -1.0; };
+    auto to_json = [&](const std::vector<MethodRow>& rs) {
+      nlohmann::json a = nlohmann::json::array();
+      for (const auto& r : rs) {
+        nlohmann::json j = {{"method", r.method},
+                            {"matches", r.matches},
+                            {"outlier_ratio", r.outliers},
+                            {"pixel_noise", r.noise},
+                            {"problems", r.problems},
+                            {"success_rate", double(r.successes) / r.problems},
+                            {"median_rre_deg", finite(r.median_rre_deg)},
+                            {"max_rre_deg", finite(r.max_rre_deg)},
+                            {"median_rte_m", finite(r.median_rte_m)},
+                            {"max_rte_m", finite(r.max_rte_m)},
+                            {"median_time_ms", r.median_ms}};
+        if (r.median_focal_error_pct >= 0) j["median_focal_error_pct"] = finite(r.median_focal_error_pct);
+        a.push_back(j);
+      }
+      return a;
+    };
+    out["pnp"] = to_json(rows);
+    out["pnp_dense"] = to_json(dense_rows);
+    out["pnp_setup"] = {{"image", "1920x1080, hfov 90"},
                         {"success", "RRE_euler < 1 deg and RTE < 0.1 m"},
                         {"failed_solves", "count as infinite error (-1 in JSON when the median is)"}};
     out["fps"] = nlohmann::json::array();
@@ -177,22 +225,15 @@ int run_bench_pose(const Args& args) {
     return 0;
   }
 
-  std::cout << "PnP: 1000 matches, 1 px noise, 1920x1080 hfov 90, seeded problems; success = "
-               "RRE (Euler sum) < 1 deg and RTE < 0.1 m; failures count as infinite error\n\n";
-  std::cout << format("| %-8s | %-38s | %8s | %7s | %14s | %12s | %11s | %9s |\n", "outliers",
-                      "method", "problems", "success", "median RRE deg", "median RTE m",
-                      "median ms", "focal err");
-  std::cout << "|---:|---|---:|---:|---:|---:|---:|---:|\n";
-  for (const auto& r : rows)
-    std::cout << format("| %7.0f%% | %-38s | %8d | %6.0f%% | %14s | %12s | %11.1f | %9s |\n",
-                        100 * r.outliers, r.method.c_str(), r.problems,
-                        100.0 * r.successes / r.problems, num(r.median_rre_deg, "%.4f").c_str(),
-                        num(r.median_rte_m, "%.4f").c_str(), r.median_ms,
-                        r.median_focal_error_pct < 0
-                            ? "-"
-                            : (num(r.median_focal_error_pct, "%.2f") + "%").c_str());
+  std::cout << "PnP: 1920x1080 hfov 90, seeded problems, 8 px inlier threshold; success = RRE "
+               "(Euler sum) < 1 deg and RTE < 0.1 m; failures count as infinite error\n\n";
+  print_table(rows);
+  if (!dense_rows.empty()) {
+    std::cout << "\nDense matches (as a dense map gives)\n\n";
+    print_table(dense_rows);
+  }
   std::cout << "\nFarthest point sampling (one core, median of " << reps
-            << " runs, same start point)\n\n";
+            << " runs, same start point; the network needs 20480 -> 1280 well under 50 ms)\n\n";
   std::cout << "| points | centres | trafficloc ms | PCL ms | speed-up | same selection |\n"
                "|---:|---:|---:|---:|---:|---|\n";
   for (const auto& f : fps_rows)

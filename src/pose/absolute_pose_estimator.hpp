@@ -1,7 +1,7 @@
 #pragma once
 // The RANSAC estimator of an absolute pose with known intrinsics: P3P minimal solutions (p3p.hpp),
 // MSAC scoring on the reprojection error, and Levenberg-Marquardt on the inliers as the local
-// optimisation.
+// optimisation (polish(), also the final refinement of estimate_pose).
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
@@ -26,17 +26,26 @@ class AbsolutePoseEstimator {
 
   std::vector<std::uint32_t> inliers(const Pose& model) const;
 
+  // Rounds of LM to convergence on the model's inliers followed by re-selection of the inliers,
+  // each round kept only when it lowers the MSAC score (the score RANSAC ranks models by, so a
+  // round that trades a few inliers for a better fit is kept); stops when a round changes
+  // nothing, does not lower the score, lowers it by less than 1e-7 of it, or after
+  // `max_rounds`. Returns the rounds kept.
+  int polish(Pose& model, int max_rounds) const;
+
  private:
   const std::vector<Eigen::Vector2d>& pixels_;
   const std::vector<Eigen::Vector3d>& points_;
   Intrinsics K_;
-  double threshold2_;
+  double threshold_, threshold2_;
   std::vector<Eigen::Vector3d> bearings_;  // K^-1 (u, v, 1), for the minimal solver
 };
 
-// solvePnPRefineLM from `pose` on a subset (>= 4 matches).
-void refine_lm_opencv(const std::vector<Eigen::Vector2d>& pixels,
-                      const std::vector<Eigen::Vector3d>& points,
-                      const std::vector<std::uint32_t>& subset, const Intrinsics& K, Pose& pose);
+// MSAC score of a pose on matches: the sum over matches of min(e^2, threshold^2), e the
+// reprojection error in pixels (a point behind the camera costs threshold^2). Lower is better;
+// `inlier_count` (if given) gets the number of matches with e < threshold.
+double msac_score(const std::vector<Eigen::Vector2d>& pixels,
+                  const std::vector<Eigen::Vector3d>& points, const Intrinsics& K, const Pose& T,
+                  double threshold_px, std::size_t* inlier_count = nullptr);
 
 }  // namespace trafficloc::detail

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <numeric>
 
+#include "absolute_pose_estimator.hpp"
 #include "match_checks.hpp"
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/pose/refine.hpp"
@@ -33,19 +34,27 @@ struct Refined {
   Pose T;
   Intrinsics K;
   std::vector<std::uint32_t> inliers;
+  double score = 0;  // MSAC, as RANSAC ranks models
 };
 
-// Alternate joint (pose, focal) LM on the inliers and inlier re-selection.
+Refined scored(const std::vector<Eigen::Vector2d>& pixels,
+               const std::vector<Eigen::Vector3d>& points, const Pose& T, const Intrinsics& K,
+               double threshold) {
+  return {T, K, select_inliers(pixels, points, K, T, threshold),
+          detail::msac_score(pixels, points, K, T, threshold)};
+}
+
+// Alternate joint (pose, focal) LM to convergence on the inliers and inlier re-selection; a
+// round is kept when it lowers the MSAC score, even with a few fewer inliers.
 Refined refine_with_focal(const std::vector<Eigen::Vector2d>& pixels,
                           const std::vector<Eigen::Vector3d>& points, Refined r,
                           double threshold) {
-  for (int round = 0; round < 6 && r.inliers.size() >= 6; ++round) {
-    const auto lm = refine_pose_lm(pixels, points, r.inliers, r.K, r.T, {.max_iterations = 50,
-                                                                         .refine_focal = true});
-    auto inliers = select_inliers(pixels, points, lm.K, lm.T_cam_world, threshold);
-    if (inliers.size() < r.inliers.size()) break;
-    const bool same = inliers == r.inliers;
-    r = {lm.T_cam_world, lm.K, std::move(inliers)};
+  for (int round = 0; round < 10 && r.inliers.size() >= 6; ++round) {
+    const auto lm = refine_pose_lm(pixels, points, r.inliers, r.K, r.T, {.refine_focal = true});
+    Refined next = scored(pixels, points, lm.T_cam_world, lm.K, threshold);
+    if (!(next.score < r.score)) break;
+    const bool same = next.inliers == r.inliers;
+    r = std::move(next);
     if (same) break;
   }
   return r;
@@ -101,8 +110,9 @@ FocalEstimate estimate_pose_unknown_focal(const std::vector<Eigen::Vector2d>& pi
   for (int k = 0; k < std::min<int>(options.refine_from_best, int(order.size())); ++k) {
     const PoseEstimate& e = solves[order[k]];
     if (!e.ok()) continue;
-    Refined r = refine_with_focal(pixels, points, {e.T_cam_world, e.K, e.inliers}, threshold);
-    if (!best || r.inliers.size() > best->inliers.size()) best = std::move(r);
+    Refined r = refine_with_focal(pixels, points, scored(pixels, points, e.T_cam_world, e.K, threshold),
+                                  threshold);
+    if (!best || r.score < best->score) best = std::move(r);
   }
   if (!best) {
     out.pose = solves[order[0]];
@@ -116,10 +126,11 @@ FocalEstimate estimate_pose_unknown_focal(const std::vector<Eigen::Vector2d>& pi
 
   // Final robust solve at the refined focal, then one more joint refinement.
   PoseEstimate final_pose = estimate_pose(pixels, points, best->K, options.pnp);
-  if (final_pose.ok() && final_pose.inliers.size() >= best->inliers.size()) {
+  if (final_pose.ok()) {
     Refined r = refine_with_focal(pixels, points,
-                                  {final_pose.T_cam_world, best->K, final_pose.inliers}, threshold);
-    if (r.inliers.size() >= best->inliers.size()) best = std::move(r);
+                                  scored(pixels, points, final_pose.T_cam_world, best->K, threshold),
+                                  threshold);
+    if (r.score < best->score) best = std::move(r);
   }
   PoseEstimate& p = out.pose;
   p.status = PoseStatus::ok;

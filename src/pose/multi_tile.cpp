@@ -2,6 +2,7 @@
 
 #include <chrono>
 
+#include "absolute_pose_estimator.hpp"
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/pose/refine.hpp"
 
@@ -80,7 +81,10 @@ MultiTileEstimate estimate_pose_multi_tile_unknown_focal(const std::vector<TileM
     std::vector<std::uint32_t> inliers;
     for (std::uint32_t i = 0; i < errors.size(); ++i)
       if (errors[i] < options.pnp.reprojection_threshold) inliers.push_back(i);
-    if (inliers.size() >= overall.inliers.size()) {
+    // Kept when it lowers the MSAC score, as in estimate_pose.
+    const double th = options.pnp.reprojection_threshold;
+    if (detail::msac_score(pixels, points, r.K, r.T_cam_world, th) <
+        detail::msac_score(pixels, points, overall.K, overall.T_cam_world, th)) {
       overall.T_cam_world = r.T_cam_world;
       overall.K = r.K;
       overall.inliers = std::move(inliers);

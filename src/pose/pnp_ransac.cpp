@@ -130,20 +130,10 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels,
       return finish(PoseStatus::no_consensus, "solvePnPRansac (EPnP) found no pose");
   }
 
+  // LM to convergence on the inliers, then re-select them; repeat while the set changes. A round
+  // is kept when it lowers the MSAC score, even if it keeps a few fewer inliers.
+  if (options.refine) estimator.polish(pose, 10);
   std::vector<std::uint32_t> inliers = estimator.inliers(pose);
-  if (options.refine) {
-    // LM on the inliers, then re-select them; repeat while the set changes.
-    for (int round = 0; round < 4 && inliers.size() >= 4; ++round) {
-      Pose refined = pose;
-      detail::refine_lm_opencv(pixels, points, inliers, K, refined);
-      auto refined_inliers = estimator.inliers(refined);
-      if (refined_inliers.size() < inliers.size()) break;
-      pose = refined;
-      const bool same = refined_inliers == inliers;
-      inliers = std::move(refined_inliers);
-      if (same) break;
-    }
-  }
   out.T_cam_world = pose;
   out.inliers = inliers;
   out.reprojection = reprojection_stats(reprojection_errors(pixels, points, K, pose), inliers);

@@ -1,6 +1,7 @@
 #include "trafficloc/pose/refine.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 
 #include "trafficloc/core/error.hpp"
@@ -65,7 +66,9 @@ RefineResult refine_pose_lm(const std::vector<Eigen::Vector2d>& pixels,
   result.initial_rms = std::sqrt(cost / double(subset.size()));
   double lambda = 1e-3;
   int it = 0;
-  for (; it < options.max_iterations; ++it) {
+  bool converged = false;
+  while (!converged && it < options.max_iterations) {
+    ++it;
     const double scale = std::exp(log_scale);
     const double fx = scale * K.fx, fy = scale * K.fy;
     Eigen::Matrix<double, 7, 7> H = Eigen::Matrix<double, 7, 7>::Zero();
@@ -100,6 +103,10 @@ RefineResult refine_pose_lm(const std::vector<Eigen::Vector2d>& pixels,
       Pose candidate{dR * T.R, dR * T.t + delta.segment<3>(3)};
       const double candidate_log_scale = log_scale + (options.refine_focal ? delta[6] : 0.0);
       const double c = prob.cost(candidate, std::exp(candidate_log_scale));
+      // The step's size: rotation and log focal in radians, translation relative to |t|.
+      const double step = std::max({delta.head<3>().norm(),
+                                    delta.segment<3>(3).norm() / (1.0 + T.t.norm()),
+                                    options.refine_focal ? std::abs(delta[6]) : 0.0});
       if (c < cost) {
         const double rel = (cost - c) / std::max(cost, 1e-300);
         T = candidate;
@@ -107,19 +114,23 @@ RefineResult refine_pose_lm(const std::vector<Eigen::Vector2d>& pixels,
         cost = c;
         lambda = std::max(lambda / 10, 1e-12);
         improved = true;
-        if (rel < 1e-12) it = options.max_iterations;  // converged
+        if (rel < options.relative_cost_tolerance || step < options.step_tolerance) converged = true;
+      } else if (step < options.step_tolerance) {
+        improved = true;  // the minimum to the precision of the steps: nothing left to gain
+        converged = true;
       } else {
         lambda *= 10;
       }
     }
-    if (!improved) break;
+    if (!improved) converged = true;  // no damping lowers the cost: at the minimum
   }
   result.T_cam_world = T;
   result.K = K;
   result.K.fx = K.fx * std::exp(log_scale);
   result.K.fy = K.fy * std::exp(log_scale);
   result.final_rms = std::sqrt(cost / double(subset.size()));
-  result.iterations = std::min(it, options.max_iterations);
+  result.iterations = it;
+  result.converged = converged;
   return result;
 }
 

@@ -5,5 +5,6 @@ trafficloc_add_test(test_pose
     test_metrics.cpp
     test_p3p.cpp
     test_ransac.cpp
+    test_dense.cpp
   LIBS trafficloc::pose nlohmann_json::nlohmann_json
   LABELS pose)

@@ -66,8 +66,8 @@ TEST(Pnp, NoiseAndOutlierSweep) {
 }
 
 TEST(Pnp, LevenbergMarquardtMatchesOpenCvRefinement) {
-  // The project's LM and OpenCV's solvePnPRefineLM (used inside estimate_pose) minimise the
-  // same cost; from a perturbed start both must reach the same minimum.
+  // estimate_pose's final refinement and LM from a perturbed start minimise the same cost on
+  // the same (all-inlier) matches: both must reach the same minimum.
   const auto p = make_synthetic_pnp_problem({.matches = 300, .outlier_ratio = 0.0,
                                              .pixel_noise = 1.5},
                                             7);
@@ -143,6 +143,50 @@ TEST(Pnp, MultiTileSolvesPerTileThenOnTheUnionOfInliers) {
     true_in += p.is_inlier[m.match * 2 + m.tile];
   }
   EXPECT_GE(true_in, 520);
+}
+
+TEST(Pnp, MultiTileFallsBackToEveryMatchWhenNoTileYieldsAPose) {
+  // 16 tiles of 3 matches each: no tile can be solved on its own (a pose needs 4), so the final
+  // solve must run on all 48 matches, 12 of them wrong, and still find the pose.
+  const auto p = make_synthetic_pnp_problem({.matches = 48, .outlier_ratio = 0.25, .pixel_noise = 0.5}, 21);
+  std::vector<TileMatches> tiles(16);
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    tiles[i / 3].pixels.push_back(p.pixels[i]);
+    tiles[i / 3].points.push_back(p.points[i]);
+  }
+  const auto r = estimate_pose_multi_tile(tiles, p.K, {.reprojection_threshold = 4.0, .seed = 5});
+  ASSERT_EQ(r.per_tile.size(), tiles.size());
+  for (const auto& e : r.per_tile) EXPECT_EQ(e.status, PoseStatus::too_few_matches);
+  // Every match of every tile, in tile order.
+  ASSERT_EQ(r.overall_matches.size(), p.points.size());
+  for (std::uint32_t k = 0; k < r.overall_matches.size(); ++k)
+    EXPECT_EQ(r.overall_matches[k], (MatchRef{k / 3, k % 3}));
+  ASSERT_TRUE(r.overall.ok()) << r.overall.reason;
+  const PoseErrors err = pose_errors(p.T_cam_world, r.overall.T_cam_world);
+  EXPECT_LT(err.rre_geodesic_deg, 0.2);
+  EXPECT_LT(err.rte_m, 0.2);
+  // The inliers are the true matches, mapped back to their tiles.
+  ASSERT_EQ(r.overall_inliers.size(), r.overall.inliers.size());
+  std::size_t true_in = 0;
+  for (std::size_t k = 0; k < r.overall_inliers.size(); ++k) {
+    const MatchRef m = r.overall_inliers[k];
+    EXPECT_EQ(m, r.overall_matches[r.overall.inliers[k]]);
+    true_in += p.is_inlier[m.tile * 3 + m.match];
+  }
+  EXPECT_EQ(true_in, 36u);
+  EXPECT_EQ(r.overall_inliers.size(), 36u);
+
+  // Tiles that are all wrong: the fallback runs too, and the failure is reported, not thrown.
+  const auto junk = make_synthetic_pnp_problem({.matches = 60, .outlier_ratio = 1.0}, 22);
+  std::vector<TileMatches> bad(20);
+  for (std::size_t i = 0; i < junk.points.size(); ++i) {
+    bad[i / 3].pixels.push_back(junk.pixels[i]);
+    bad[i / 3].points.push_back(junk.points[i]);
+  }
+  const auto f = estimate_pose_multi_tile(bad, junk.K, {.reprojection_threshold = 2.0, .max_iterations = 500});
+  EXPECT_EQ(f.overall_matches.size(), junk.points.size());
+  EXPECT_FALSE(f.overall.ok());
+  EXPECT_FALSE(f.overall.reason.empty());
 }
 
 TEST(Pnp, PlanarGroundSeenByATrafficCamera) {

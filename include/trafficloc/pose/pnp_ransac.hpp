@@ -9,8 +9,10 @@
 //     (Grunert's P3P, pose/p3p.hpp) and a local optimisation (LM on the inliers) whenever a
 //     model with more support is found. Needing 3 instead of 5 inliers per sample keeps it
 //     usable at 90 % outliers, where 5-point sampling needs ~10^5-10^6 iterations.
-// Both end with OpenCV's solvePnPRefineLM on the inliers and re-selection of the inliers at the
-// threshold, repeated while the inlier set changes.
+// Both end with Levenberg-Marquardt to convergence on the inliers (refine.hpp) and re-selection
+// of the inliers at the threshold, repeated while the inlier set changes; a round is kept when it
+// lowers the MSAC score (the truncated squared reprojection error RANSAC ranks models by), even
+// if it keeps a few fewer inliers than the round before.
 #include <Eigen/Core>
 #include <cstdint>
 #include <vector>
