@@ -2,7 +2,7 @@
 #ifndef NN_ACTIVATION_GLSL
 #define NN_ACTIVATION_GLSL
 const uint OP_SCALE = 0u, OP_RELU = 1u, OP_LEAKY = 2u, OP_GELU = 3u, OP_SIGMOID = 4u,
-           OP_HSWISH = 5u, OP_HSIGMOID = 6u;
+           OP_HSWISH = 5u, OP_HSIGMOID = 6u, OP_EXP = 7u, OP_LOG = 8u;
 
 // tanh that stays finite for large arguments on every implementation.
 float safe_tanh(float u) { return tanh(clamp(u, -15.0, 15.0)); }
@@ -14,6 +14,8 @@ float act_forward(uint op, float a, float x) {
   if (op == OP_GELU) return 0.5 * x * (1.0 + safe_tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
   if (op == OP_SIGMOID) return 1.0 / (1.0 + exp(-x));
   if (op == OP_HSWISH) return x * clamp(x + 3.0, 0.0, 6.0) / 6.0;
+  if (op == OP_EXP) return exp(x);
+  if (op == OP_LOG) return log(x);
   return clamp(x + 3.0, 0.0, 6.0) / 6.0;  // OP_HSIGMOID
 }
 
@@ -28,6 +30,8 @@ float act_derivative(uint op, float a, float x) {
   }
   if (op == OP_SIGMOID) { float s = 1.0 / (1.0 + exp(-x)); return s * (1.0 - s); }
   if (op == OP_HSWISH) return x < -3.0 ? 0.0 : (x > 3.0 ? 1.0 : (2.0 * x + 3.0) / 6.0);
+  if (op == OP_EXP) return exp(x);
+  if (op == OP_LOG) return 1.0 / x;
   return (x > -3.0 && x < 3.0) ? 1.0 / 6.0 : 0.0;  // OP_HSIGMOID
 }
 #endif

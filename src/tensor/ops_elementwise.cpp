@@ -53,9 +53,16 @@ Tensor binary_op(BinaryOp op, const Tensor& a, const Tensor& b, const char* name
   check_broadcast(a, b, name);
   Tensor y = binary_raw(op, a, b);
   if (should_record({&a, &b})) {
-    record(name, {a, b}, {&y}, [a, b, op](const std::vector<Tensor>& g) {
+    // div's backward needs its output; the others keep nothing beyond their inputs.
+    const Tensor y_saved = op == BinaryOp::Div ? y.detach() : Tensor();
+    record(name, {a, b}, {&y}, [a, b, op, y_saved](const std::vector<Tensor>& g) {
       Tensor ga, gb;
-      if (op == BinaryOp::Mul) {
+      if (op == BinaryOp::Div) {
+        // d(a/b)/da = 1/b, d(a/b)/db = -a/b^2 = -(1/b) * y
+        const Tensor g_over_b = binary_raw(BinaryOp::Div, g[0], b);
+        if (a.requires_grad()) ga = g_over_b;
+        if (b.requires_grad()) gb = scale(reduce_to(binary_raw(BinaryOp::Mul, g_over_b, y_saved), b), -1.f);
+      } else if (op == BinaryOp::Mul) {
         if (a.requires_grad()) ga = binary_raw(BinaryOp::Mul, g[0], b);
         if (b.requires_grad()) gb = reduce_to(binary_raw(BinaryOp::Mul, g[0], a), b);
       } else {
@@ -76,6 +83,7 @@ Tensor binary_op(BinaryOp op, const Tensor& a, const Tensor& b, const char* name
 Tensor add(const Tensor& a, const Tensor& b) { return binary_op(BinaryOp::Add, a, b, "add"); }
 Tensor sub(const Tensor& a, const Tensor& b) { return binary_op(BinaryOp::Sub, a, b, "sub"); }
 Tensor mul(const Tensor& a, const Tensor& b) { return binary_op(BinaryOp::Mul, a, b, "mul"); }
+Tensor div(const Tensor& a, const Tensor& b) { return binary_op(BinaryOp::Div, a, b, "div"); }
 Tensor scale(const Tensor& x, float f) { return unary_op(UnaryOp::Scale, f, x, "scale"); }
 Tensor relu(const Tensor& x) { return unary_op(UnaryOp::ReLU, 0.f, x, "relu"); }
 Tensor leaky_relu(const Tensor& x, float s) { return unary_op(UnaryOp::LeakyReLU, s, x, "leaky_relu"); }
@@ -83,5 +91,7 @@ Tensor gelu(const Tensor& x) { return unary_op(UnaryOp::GELU, 0.f, x, "gelu"); }
 Tensor sigmoid(const Tensor& x) { return unary_op(UnaryOp::Sigmoid, 0.f, x, "sigmoid"); }
 Tensor hard_swish(const Tensor& x) { return unary_op(UnaryOp::HardSwish, 0.f, x, "hard_swish"); }
 Tensor hard_sigmoid(const Tensor& x) { return unary_op(UnaryOp::HardSigmoid, 0.f, x, "hard_sigmoid"); }
+Tensor exp(const Tensor& x) { return unary_op(UnaryOp::Exp, 0.f, x, "exp"); }
+Tensor log(const Tensor& x) { return unary_op(UnaryOp::Log, 0.f, x, "log"); }
 
 }  // namespace trafficloc::tensor

@@ -7,6 +7,10 @@ using Ts = std::vector<Tensor>;
 OpCase unary(std::string name, Tensor (*f)(const Tensor&), double scale = 2.0) {
   return {name, {{3, 11}}, [f](const Ts& x) { return Ts{f(x[0])}; }, scale};
 }
+OpCase with_offset(OpCase c, double offset) {
+  c.input_offset = offset;
+  return c;
+}
 }  // namespace
 
 std::vector<OpCase> op_cases() {
@@ -23,6 +27,12 @@ std::vector<OpCase> op_cases() {
   c.push_back(unary("sigmoid", [](const Tensor& t) { return sigmoid(t); }, 4.0));
   c.push_back(unary("hard_swish", [](const Tensor& t) { return hard_swish(t); }, 5.0));
   c.push_back(unary("hard_sigmoid", [](const Tensor& t) { return hard_sigmoid(t); }, 5.0));
+  c.push_back(unary("exp", [](const Tensor& t) { return exp(t); }, 2.0));
+  c.push_back(with_offset(unary("log", [](const Tensor& t) { return log(t); }, 1.5), 2.0));  // (0.5, 3.5)
+  // Numerators and denominators in (0.5, 2.5).
+  c.push_back(with_offset({"div", {{3, 5}, {3, 5}}, [](const Ts& x) { return Ts{div(x[0], x[1])}; }}, 1.5));
+  c.push_back(with_offset({"div_broadcast", {{2, 3, 5}, {5}}, [](const Ts& x) { return Ts{div(x[0], x[1])}; }}, 1.5));
+  c.push_back(with_offset({"div_broadcast_2d", {{2, 3, 5}, {3, 5}}, [](const Ts& x) { return Ts{div(x[0], x[1])}; }}, 1.5));
   c.push_back({"sum_axis0", {{3, 4, 5}}, [](const Ts& x) { return Ts{sum(x[0], 0)}; }});
   c.push_back({"sum_axis2", {{3, 4, 5}}, [](const Ts& x) { return Ts{sum(x[0], -1)}; }});
   c.push_back({"mean_axis1", {{3, 4, 5}}, [](const Ts& x) { return Ts{mean(x[0], 1)}; }});

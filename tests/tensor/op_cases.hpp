@@ -14,9 +14,10 @@ struct OpCase {
   std::string name;
   std::vector<Shape> inputs;
   std::function<std::vector<Tensor>(const std::vector<Tensor>&)> run;
-  double input_scale = 1.0;  // inputs are uniform in [-scale, scale]
+  double input_scale = 1.0;  // inputs are uniform in [offset - scale, offset + scale]
   // Vulkan vs CPU (fp32): |vk - cpu| <= tol * max(1, max |cpu|) per tensor.
   double vulkan_tol = 2e-5;
+  double input_offset = 0.0;  // e.g. positive inputs for log and denominators
 };
 
 std::vector<OpCase> op_cases();

@@ -10,8 +10,8 @@
 namespace trafficloc::tensor::testing {
 namespace {
 
-std::vector<double> random_values(int64_t n, double scale, std::mt19937& rng) {
-  std::uniform_real_distribution<double> u(-scale, scale);
+std::vector<double> random_values(int64_t n, double scale, std::mt19937& rng, double offset = 0.0) {
+  std::uniform_real_distribution<double> u(offset - scale, offset + scale);
   std::vector<double> v(static_cast<std::size_t>(n));
   for (double& x : v) x = u(rng);
   return v;
@@ -24,7 +24,7 @@ TEST_P(GradCheck, BackwardMatchesCentralDifferences) {
   cpu::CpuBackend be(1);
   std::mt19937 rng(1234);
   std::vector<std::vector<double>> values;
-  for (const Shape& s : oc.inputs) values.push_back(random_values(numel_of(s), oc.input_scale, rng));
+  for (const Shape& s : oc.inputs) values.push_back(random_values(numel_of(s), oc.input_scale, rng, oc.input_offset));
 
   auto make_inputs = [&](bool grad) {
     std::vector<Tensor> xs;

@@ -215,5 +215,40 @@ TEST(Ops, WindowSoftArgmaxOfAPeakIsItsPosition) {
   EXPECT_NEAR(full[1], 2.0f, 0.05f);
 }
 
+TEST(Ops, ExpLogAndDivAgainstHandValues) {
+  cpu::CpuBackend be(1);
+  const std::vector<double> av{1.0, 2.0, 0.5, -3.0, 4.0, 9.0}, bv{2.0, -4.0, 0.25};
+  Tensor a = Tensor::from_host(be, {2, 3}, std::span<const double>(av)).requires_grad_();
+  Tensor b = Tensor::from_host(be, {3}, std::span<const double>(bv)).requires_grad_();
+  Tensor q = div(a, b);  // b broadcast over the rows
+  const std::vector<double> expect_q{0.5, -0.5, 2.0, -1.5, -1.0, 36.0};
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(q.to_host_f64()[i], expect_q[i]);
+  backward(sum(sum(q, 1), 0));
+  // d/da = 1/b per column; d/db_j = -sum_i a_ij / b_j^2.
+  const std::vector<double> ga = a.grad().to_host_f64(), gb = b.grad().to_host_f64();
+  for (int i = 0; i < 6; ++i) EXPECT_DOUBLE_EQ(ga[i], 1.0 / bv[i % 3]);
+  EXPECT_DOUBLE_EQ(gb[0], -(1.0 - 3.0) / 4.0);
+  EXPECT_DOUBLE_EQ(gb[1], -(2.0 + 4.0) / 16.0);
+  EXPECT_DOUBLE_EQ(gb[2], -(0.5 + 9.0) / 0.0625);
+
+  const std::vector<double> xv{0.0, 1.0, -2.0};
+  Tensor x = Tensor::from_host(be, {3}, std::span<const double>(xv)).requires_grad_();
+  Tensor e = exp(x);
+  EXPECT_DOUBLE_EQ(e.to_host_f64()[0], 1.0);
+  EXPECT_DOUBLE_EQ(e.to_host_f64()[1], std::exp(1.0));
+  Tensor l = log(e);  // log(exp(x)) = x, gradient 1
+  backward(sum(l, 0));
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(l.to_host_f64()[i], xv[i], 1e-15);
+    EXPECT_NEAR(x.grad().to_host_f64()[i], 1.0, 1e-15);
+  }
+  const std::vector<double> pv{std::exp(2.0), 0.5};
+  Tensor p = Tensor::from_host(be, {2}, std::span<const double>(pv)).requires_grad_();
+  Tensor lp = log(p);
+  EXPECT_DOUBLE_EQ(lp.to_host_f64()[0], 2.0);
+  backward(sum(lp, 0));
+  EXPECT_DOUBLE_EQ(p.grad().to_host_f64()[1], 2.0);  // 1 / 0.5
+}
+
 }  // namespace
 }  // namespace trafficloc::tensor

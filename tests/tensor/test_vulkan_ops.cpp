@@ -60,7 +60,8 @@ class VulkanVsCpu : public ::testing::TestWithParam<OpCase> {};
 TEST_P(VulkanVsCpu, ForwardAndBackwardAgree) {
   const OpCase& oc = GetParam();
   std::mt19937 rng(99);
-  std::uniform_real_distribution<float> u(-float(oc.input_scale), float(oc.input_scale));
+  std::uniform_real_distribution<float> u(float(oc.input_offset - oc.input_scale),
+                                          float(oc.input_offset + oc.input_scale));
   std::vector<std::vector<float>> inputs;
   for (const Shape& s : oc.inputs) {
     inputs.emplace_back(static_cast<std::size_t>(numel_of(s)));

@@ -26,6 +26,8 @@ T unary_forward(UnaryOp op, T a, T x) {
     case UnaryOp::Sigmoid: return T(1) / (T(1) + std::exp(-x));
     case UnaryOp::HardSwish: return x * std::min(std::max(x + T(3), T(0)), T(6)) / T(6);
     case UnaryOp::HardSigmoid: return std::min(std::max(x + T(3), T(0)), T(6)) / T(6);
+    case UnaryOp::Exp: return std::exp(x);
+    case UnaryOp::Log: return std::log(x);
   }
   return x;
 }
@@ -47,6 +49,8 @@ T unary_derivative(UnaryOp op, T a, T x) {
     }
     case UnaryOp::HardSwish: return x < T(-3) ? T(0) : (x > T(3) ? T(1) : (T(2) * x + T(3)) / T(6));
     case UnaryOp::HardSigmoid: return (x > T(-3) && x < T(3)) ? T(1) / T(6) : T(0);
+    case UnaryOp::Exp: return std::exp(x);
+    case UnaryOp::Log: return T(1) / x;
   }
   return T(1);
 }
@@ -115,7 +119,12 @@ void CpuKernels::binary(BinaryOp op, const Tensor& a, const Tensor& b, const Ten
 #pragma omp parallel for num_threads(nt) if (n > kParallelMin)
     for (int64_t i = 0; i < n; ++i) {
       const T bv = pb[nb == n ? i : i % nb];
-      py[i] = op == BinaryOp::Add ? pa[i] + bv : (op == BinaryOp::Sub ? pa[i] - bv : pa[i] * bv);
+      switch (op) {
+        case BinaryOp::Add: py[i] = pa[i] + bv; break;
+        case BinaryOp::Sub: py[i] = pa[i] - bv; break;
+        case BinaryOp::Mul: py[i] = pa[i] * bv; break;
+        case BinaryOp::Div: py[i] = pa[i] / bv; break;
+      }
     }
   });
 }
