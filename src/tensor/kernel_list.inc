@@ -90,6 +90,10 @@ TL_KERNEL(upsample2x_backward, (const Tensor& gy, const Tensor& gx, int64_t P, i
 // (the backward of a zero pad).
 TL_KERNEL(pad2d, (const Tensor& x, const Tensor& y, int64_t P, int64_t H, int64_t W, int64_t Ho,
                   int64_t Wo, int64_t top, int64_t left))
+// y (contiguous, of `shape`) [i_0, ..., i_r-1] = x[sum_j i_j * strides[j]], strides in elements
+// of x in y's axis order, rank <= 8: a permutation of x's axes (its backward permutes back).
+TL_KERNEL(permute, (const Tensor& x, const Tensor& y, const std::vector<int64_t>& shape,
+                    const std::vector<int64_t>& strides))
 TL_KERNEL(gather_rows, (const Tensor& x, const Tensor& index, const Tensor& y, int64_t M,
                         int64_t C))
 // gx[r] = sum of gy[positions[offsets[r] .. offsets[r+1])]

@@ -4,6 +4,7 @@
 #include "trafficloc/tensor/autograd.hpp"
 #include "trafficloc/tensor/conv.hpp"
 #include "trafficloc/tensor/reduce.hpp"
+#include "trafficloc/tensor/shape_ops.hpp"
 
 namespace trafficloc::tensor {
 
@@ -191,50 +192,8 @@ Tensor pad2d(const Tensor& x, int top, int bottom, int left, int right) {
 
 Tensor concat_channels(const std::vector<Tensor>& xs) {
   TL_CHECK(!xs.empty(), "concat_channels: no inputs");
-  const Tensor& f = xs.front();
-  check_real(f, "concat_channels");
-  TL_CHECK(f.rank() >= 2, "concat_channels: inputs need rank >= 2");
-  int64_t channels = 0;
-  for (const Tensor& x : xs) {
-    check_real(x, "concat_channels");
-    check_same_backend(f, x, "concat_channels");
-    TL_CHECK(x.dtype() == f.dtype() && x.rank() == f.rank(), "concat_channels: mixed inputs");
-    for (int i = 0; i < x.rank(); ++i)
-      TL_CHECK(i == 1 || x.shape()[i] == f.shape()[i],
-               "concat_channels: " << to_string(x.shape()) << " does not fit " << to_string(f.shape()));
-    channels += x.dim(1);
-  }
-  const int64_t N = f.dim(0), inner = f.numel() / std::max<int64_t>(1, f.dim(0) * f.dim(1));
-  Shape shape = f.shape();
-  shape[1] = channels;
-  Tensor y = empty_like(f, shape, f.dtype());
-  std::vector<int64_t> starts;
-  int64_t c0 = 0;
-  for (const Tensor& x : xs) {
-    starts.push_back(c0);
-    if (x.numel()) {
-      Tensor dst = y.view({y.numel()}).rows(c0 * inner, y.numel());
-      kernels_for(f).copy2d(x, x.dim(1) * inner, dst, channels * inner, N, x.dim(1) * inner);
-    }
-    c0 += x.dim(1);
-  }
-  if (should_record(xs)) {
-    std::vector<Shape> shapes;
-    for (const Tensor& x : xs) shapes.push_back(x.shape());
-    record("concat_channels", xs, {&y}, [shapes, starts, N, inner, channels](const std::vector<Tensor>& g) {
-      std::vector<Tensor> out;
-      for (std::size_t i = 0; i < shapes.size(); ++i) {
-        Tensor gx = Tensor::empty(g[0].backend(), shapes[i], g[0].dtype());
-        if (gx.numel()) {
-          Tensor src = g[0].view({g[0].numel()}).rows(starts[i] * inner, g[0].numel());
-          kernels_for(gx).copy2d(src, channels * inner, gx, shapes[i][1] * inner, N, shapes[i][1] * inner);
-        }
-        out.push_back(gx);
-      }
-      return out;
-    });
-  }
-  return y;
+  TL_CHECK(xs.front().defined() && xs.front().rank() >= 2, "concat_channels: inputs need rank >= 2");
+  return concat(xs, 1);
 }
 
 }  // namespace trafficloc::tensor

@@ -98,6 +98,20 @@ std::vector<OpCase> op_cases() {
                [](const Ts& x) { return Ts{conv2d(pad2d(x[0], 0, 1, 0, 1), x[1], Tensor(), 2, 0)}; }});
   c.push_back({"concat_channels", {{2, 3, 4, 5}, {2, 2, 4, 5}, {2, 1, 4, 5}},
                [](const Ts& x) { return Ts{concat_channels({x[0], x[1], x[2]})}; }});
+  c.push_back({"concat_axis0", {{2, 3}, {1, 3}, {4, 3}},
+               [](const Ts& x) { return Ts{concat({x[0], x[1], x[2]}, 0)}; }});
+  c.push_back({"concat_last_axis", {{2, 3, 2}, {2, 3, 1}}, [](const Ts& x) { return Ts{concat({x[0], x[1]}, -1)}; }});
+  c.push_back({"concat_axis2_with_empty", {{2, 3, 1, 2}, {2, 3, 0, 2}, {2, 3, 2, 2}},
+               [](const Ts& x) { return Ts{concat({x[0], x[1], x[2]}, 2)}; }});
+  c.push_back({"transpose_2d", {{3, 4}}, [](const Ts& x) { return Ts{transpose(x[0], 0, 1)}; }});
+  c.push_back({"transpose_3d_outer", {{2, 3, 4}}, [](const Ts& x) { return Ts{transpose(x[0], 0, 2)}; }});
+  c.push_back({"transpose_last_two", {{2, 3, 4, 5}}, [](const Ts& x) { return Ts{transpose(x[0], -1, -2)}; }});
+  c.push_back({"permute_4d", {{2, 3, 4, 5}}, [](const Ts& x) { return Ts{permute(x[0], {2, 0, 3, 1})}; }});
+  // Axes 2,3 and 0,1 stay adjacent: merged into one 2-D transpose.
+  c.push_back({"permute_merged_axes", {{2, 3, 4, 5}}, [](const Ts& x) { return Ts{permute(x[0], {2, 3, 0, 1})}; }});
+  // Size-1 axes only move: the element order is unchanged (a copy).
+  c.push_back({"transpose_size1_axes", {{1, 4, 1, 3}}, [](const Ts& x) { return Ts{transpose(x[0], 0, 2)}; }});
+  c.push_back({"permute_rank6", {{2, 1, 3, 2, 2, 3}}, [](const Ts& x) { return Ts{permute(x[0], {5, 3, 1, 0, 4, 2})}; }});
   c.push_back({"gather_rows", {{7, 5}}, [](const Ts& x) {
                  const std::vector<int32_t> idx{3, 0, 3, 6, 1, 3};
                  return Ts{gather_rows(x[0], idx)};
@@ -122,6 +136,7 @@ std::vector<OpCase> op_cases() {
   c.push_back({"slice_rows_odd_offset", {{5, 3}}, [](const Ts& x) { return Ts{relu(slice_rows(x[0], 1, 4))}; }});
   c.push_back({"concat_odd_offset", {{1, 1, 1, 3}, {1, 2, 1, 3}},
                [](const Ts& x) { return Ts{sigmoid(concat_channels({x[0], x[1]}))}; }});
+  c.push_back({"transpose_odd_offset", {{5, 3}}, [](const Ts& x) { return Ts{transpose(slice_rows(x[0], 1, 4), 0, 1)}; }});
   c.push_back({"composite_reuse", {{4, 5}}, [](const Ts& x) {
                  // A tensor used twice: its gradient must accumulate.
                  return Ts{mul(x[0], sigmoid(x[0]))};

@@ -250,5 +250,38 @@ TEST(Ops, ExpLogAndDivAgainstHandValues) {
   EXPECT_DOUBLE_EQ(p.grad().to_host_f64()[1], 2.0);  // 1 / 0.5
 }
 
+TEST(Ops, PermuteAndTransposeMoveElementsWhereTheIndicesSay) {
+  cpu::CpuBackend be(1);
+  std::vector<float> v(2 * 3 * 4);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(i);
+  Tensor x = Tensor::from_host(be, {2, 3, 4}, std::span<const float>(v));
+  // y[k][i][j] = x[i][j][k]
+  Tensor y = permute(x, {2, 0, 1});
+  EXPECT_EQ(y.shape(), (Shape{4, 2, 3}));
+  const std::vector<float> h = y.to_host();
+  for (int k = 0; k < 4; ++k)
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 3; ++j) EXPECT_EQ(h[(k * 2 + i) * 3 + j], v[(i * 3 + j) * 4 + k]);
+  Tensor t = transpose(x, -1, 0);  // (4, 3, 2): t[k][j][i] = x[i][j][k]
+  EXPECT_EQ(t.shape(), (Shape{4, 3, 2}));
+  EXPECT_EQ(t.to_host()[(1 * 3 + 2) * 2 + 1], v[(1 * 3 + 2) * 4 + 1]);
+  EXPECT_EQ(transpose(x, 1, 1).to_host(), v);  // identity
+  EXPECT_THROW(permute(x, {0, 1}), Error);
+  EXPECT_THROW(permute(x, {0, 0, 1}), Error);
+  EXPECT_THROW(transpose(x, 0, 3), Error);
+}
+
+TEST(Ops, ConcatStacksAlongTheAxis) {
+  cpu::CpuBackend be(1);
+  const std::vector<float> av{1, 2, 3, 4}, bv{5, 6};
+  Tensor a = Tensor::from_host(be, {2, 2}, std::span<const float>(av));
+  Tensor b = Tensor::from_host(be, {2, 1}, std::span<const float>(bv));
+  EXPECT_EQ(concat({a, b}, 1).to_host(), (std::vector<float>{1, 2, 5, 3, 4, 6}));
+  EXPECT_EQ(concat({a, b.view({1, 2})}, 0).to_host(), (std::vector<float>{1, 2, 3, 4, 5, 6}));
+  EXPECT_EQ(concat({a, b.view({1, 2})}, 0).shape(), (Shape{3, 2}));
+  EXPECT_THROW(concat({a, b}, 0), Error);
+  EXPECT_THROW(concat({}, 0), Error);
+}
+
 }  // namespace
 }  // namespace trafficloc::tensor

@@ -1,4 +1,4 @@
-// CPU kernels: row gather/scatter by index and window soft-argmax.
+// CPU kernels: axis permutation, row gather/scatter by index and window soft-argmax.
 #include <cmath>
 #include <limits>
 
@@ -6,6 +6,28 @@
 #include "host_ptr.hpp"
 
 namespace trafficloc::tensor::cpu {
+
+void CpuKernels::permute(const Tensor& x, const Tensor& y, const std::vector<int64_t>& shape,
+                         const std::vector<int64_t>& strides) {
+  const int nt = threads_of(x);
+  const int r = static_cast<int>(shape.size());
+  const int64_t last = shape[r - 1], last_stride = strides[r - 1], rows = y.numel() / last;
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* px = ptr<T>(x);
+    T* py = ptr<T>(y);
+#pragma omp parallel for num_threads(nt) if (y.numel() > (1 << 15))
+    for (int64_t row = 0; row < rows; ++row) {
+      int64_t rest = row, src = 0;
+      for (int j = r - 2; j >= 0; --j) {
+        src += rest % shape[j] * strides[j];
+        rest /= shape[j];
+      }
+      T* out = py + row * last;
+      for (int64_t c = 0; c < last; ++c) out[c] = px[src + c * last_stride];
+    }
+  });
+}
 
 void CpuKernels::gather_rows(const Tensor& x, const Tensor& index, const Tensor& y, int64_t M,
                              int64_t C) {

@@ -1,8 +1,19 @@
-// Vulkan kernels: row gather/scatter and window soft-argmax.
+// Vulkan kernels: axis permutation, row gather/scatter and window soft-argmax.
 #include "dispatch.hpp"
 #include "vulkan_kernels.hpp"
 
 namespace trafficloc::tensor::vulkan {
+
+void VulkanKernels::permute(const Tensor& x, const Tensor& y, const std::vector<int64_t>& shape,
+                            const std::vector<int64_t>& strides) {
+  TL_CHECK(shape.size() <= 8, "permute: rank " << shape.size() << " above the kernel's 8");
+  struct { uint32_t n, rank, x_off, y_off, shape[8], stride[8]; } p{u32(y.numel()), u32(int64_t(shape.size())), off(x), off(y), {}, {}};
+  for (std::size_t j = 0; j < shape.size(); ++j) {
+    p.shape[j] = u32(shape[j]);
+    p.stride[j] = u32(strides[j]);
+  }
+  run_1d<shaders::nn_permute>(x, {rd(x), wr(y)}, p, y.numel(), 256);
+}
 
 void VulkanKernels::gather_rows(const Tensor& x, const Tensor& index, const Tensor& y, int64_t M,
                                 int64_t C) {
