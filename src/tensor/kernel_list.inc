@@ -26,6 +26,18 @@ TL_KERNEL(reduce, (ReduceOp op, const Tensor& x, int64_t outer, int64_t n, int64
                    const Tensor& y, const Tensor& argmax))
 TL_KERNEL(reduce_backward, (ReduceOp op, const Tensor& gy, const Tensor& argmax, int64_t outer,
                             int64_t n, int64_t inner, const Tensor& gx))
+// Reduction over k of x (outer, n, inner) restricted to the elements whose mask (I32, nonzero =
+// kept) is set: mask is (outer, n, inner), or (outer, n) broadcast over inner when
+// mask_broadcast. y (outer, inner); aux (I32, outer, inner) = the count of kept elements for
+// Sum/Mean, the argmax (first on ties, -1 when none is kept) for Max. Nothing kept gives 0.
+TL_KERNEL(masked_reduce, (ReduceOp op, const Tensor& x, const Tensor& mask, bool mask_broadcast,
+                          int64_t outer, int64_t n, int64_t inner, const Tensor& y,
+                          const Tensor& aux))
+// gx (outer, n, inner) from gy (outer, inner): kept elements get gy (Sum), gy / count (Mean),
+// the argmax gets gy (Max); all others 0.
+TL_KERNEL(masked_reduce_backward, (ReduceOp op, const Tensor& gy, const Tensor& mask,
+                                   bool mask_broadcast, const Tensor& aux, int64_t outer,
+                                   int64_t n, int64_t inner, const Tensor& gx))
 TL_KERNEL(softmax, (bool log, const Tensor& x, const Tensor& y, int64_t rows, int64_t cols))
 TL_KERNEL(softmax_backward, (bool log, const Tensor& y, const Tensor& gy, const Tensor& gx,
                              int64_t rows, int64_t cols))

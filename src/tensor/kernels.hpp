@@ -12,7 +12,7 @@
 namespace trafficloc::tensor::detail {
 
 // Codes shared with the shaders: UnaryOp with shaders/common/nn_activation.glsl, BinaryOp with
-// shaders/nn/binary.comp, ReduceOp with shaders/nn/reduce*.comp.
+// shaders/nn/binary.comp, ReduceOp with shaders/nn/reduce*.comp and masked_reduce*.comp.
 enum class UnaryOp : uint32_t { Scale = 0, ReLU = 1, LeakyReLU = 2, GELU = 3, Sigmoid = 4,
                                 HardSwish = 5, HardSigmoid = 6, Exp = 7, Log = 8 };
 enum class BinaryOp : uint32_t { Add = 0, Sub = 1, Mul = 2, Div = 3 };

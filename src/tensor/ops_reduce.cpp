@@ -50,6 +50,38 @@ MaxResult reduce_op(ReduceOp op, const Tensor& x, int axis, const char* name) {
   return {y, idx};
 }
 
+MaxResult masked_reduce_op(ReduceOp op, const Tensor& x, const Tensor& mask, int axis,
+                           const char* name) {
+  check_real(x, name);
+  TL_CHECK(mask.defined() && mask.dtype() == DType::I32, name << ": the mask must be an i32 tensor");
+  check_same_backend(x, mask, name);
+  const AxisSplit s = split_axis(x, axis);
+  const int a = normalize_axis(axis, x.rank());
+  const Shape lead(x.shape().begin(), x.shape().begin() + a + 1);
+  const bool broadcast = mask.shape() != x.shape();
+  TL_CHECK(!broadcast || mask.shape() == lead,
+           name << ": mask shape " << to_string(mask.shape()) << " is neither " << to_string(x.shape())
+                << " nor " << to_string(lead));
+  Tensor y = empty_like(x, s.reduced, x.dtype());
+  Tensor aux = empty_like(x, s.reduced, DType::I32);
+  if (y.numel()) {
+    if (s.n == 0) {
+      kernels_for(x).fill(y, 0.0);
+      kernels_for(x).fill(aux, op == ReduceOp::Max ? -1.0 : 0.0);
+    } else {
+      kernels_for(x).masked_reduce(op, x, mask, broadcast, s.outer, s.n, s.inner, y, aux);
+    }
+  }
+  if (should_record({&x})) {
+    record(name, {x}, {&y}, [x, mask, broadcast, s, op, aux](const std::vector<Tensor>& g) {
+      Tensor gx = empty_like(x);
+      if (x.numel()) kernels_for(x).masked_reduce_backward(op, g[0], mask, broadcast, aux, s.outer, s.n, s.inner, gx);
+      return std::vector<Tensor>{gx};
+    });
+  }
+  return {y, op == ReduceOp::Max ? aux : Tensor()};
+}
+
 Tensor softmax_op(bool log, const Tensor& x, const char* name) {
   check_real(x, name);
   TL_CHECK(x.rank() >= 1 && x.dim(-1) > 0, name << ": needs a non-empty last axis");
@@ -71,6 +103,16 @@ Tensor softmax_op(bool log, const Tensor& x, const char* name) {
 Tensor sum(const Tensor& x, int axis) { return reduce_op(ReduceOp::Sum, x, axis, "sum").values; }
 Tensor mean(const Tensor& x, int axis) { return reduce_op(ReduceOp::Mean, x, axis, "mean").values; }
 MaxResult max(const Tensor& x, int axis) { return reduce_op(ReduceOp::Max, x, axis, "max"); }
+
+Tensor masked_sum(const Tensor& x, const Tensor& mask, int axis) {
+  return masked_reduce_op(ReduceOp::Sum, x, mask, axis, "masked_sum").values;
+}
+Tensor masked_mean(const Tensor& x, const Tensor& mask, int axis) {
+  return masked_reduce_op(ReduceOp::Mean, x, mask, axis, "masked_mean").values;
+}
+MaxResult masked_max(const Tensor& x, const Tensor& mask, int axis) {
+  return masked_reduce_op(ReduceOp::Max, x, mask, axis, "masked_max");
+}
 
 Tensor softmax(const Tensor& x) { return softmax_op(false, x, "softmax"); }
 Tensor log_softmax(const Tensor& x) { return softmax_op(true, x, "log_softmax"); }

@@ -11,6 +11,10 @@ OpCase with_offset(OpCase c, double offset) {
   c.input_offset = offset;
   return c;
 }
+// An i32 mask on the inputs' backend.
+Tensor mask_like(const Tensor& like, Shape shape, std::vector<int32_t> m) {
+  return Tensor::from_host(like.backend(), std::move(shape), std::span<const int32_t>(m));
+}
 }  // namespace
 
 std::vector<OpCase> op_cases() {
@@ -37,6 +41,23 @@ std::vector<OpCase> op_cases() {
   c.push_back({"sum_axis2", {{3, 4, 5}}, [](const Ts& x) { return Ts{sum(x[0], -1)}; }});
   c.push_back({"mean_axis1", {{3, 4, 5}}, [](const Ts& x) { return Ts{mean(x[0], 1)}; }});
   c.push_back({"max_axis1", {{3, 7, 2}}, [](const Ts& x) { return Ts{max(x[0], 1).values}; }});
+  // Masks with rows that keep nothing (0 out, no gradient) and rows that keep one element.
+  c.push_back({"masked_sum_broadcast", {{3, 5, 4}}, [](const Ts& x) {
+                 return Ts{masked_sum(x[0], mask_like(x[0], {3, 5}, {1, 0, 1, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0}), 1)};
+               }});
+  c.push_back({"masked_mean_elementwise", {{2, 4, 3}}, [](const Ts& x) {
+                 return Ts{masked_mean(x[0], mask_like(x[0], {2, 4, 3}, {1, 0, 0, 1, 0, 0, 0, 0, 0, 1, 0, 0,
+                                                                        0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1, 0}), 1)};
+               }});
+  c.push_back({"masked_mean_axis0", {{5, 3}}, [](const Ts& x) {
+                 return Ts{masked_mean(x[0], mask_like(x[0], {5}, {0, 1, 1, 0, 1}), 0)};
+               }});
+  c.push_back({"masked_max_broadcast", {{3, 6, 2}}, [](const Ts& x) {
+                 return Ts{masked_max(x[0], mask_like(x[0], {3, 6}, {0, 1, 1, 0, 1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1}), 1).values};
+               }});
+  c.push_back({"masked_max_last_axis", {{4, 5}}, [](const Ts& x) {
+                 return Ts{masked_max(x[0], mask_like(x[0], {4, 5}, {1, 1, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 1, 0, 0, 1, 0, 1, 0, 1}), -1).values};
+               }});
   c.push_back({"softmax", {{4, 13}}, [](const Ts& x) { return Ts{softmax(x[0])}; }, 3.0});
   c.push_back({"softmax_1", {{3, 1}}, [](const Ts& x) { return Ts{softmax(x[0])}; }});
   c.push_back({"log_softmax", {{3, 1, 7}}, [](const Ts& x) { return Ts{log_softmax(x[0])}; }, 3.0});

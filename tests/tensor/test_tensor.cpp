@@ -283,5 +283,48 @@ TEST(Ops, ConcatStacksAlongTheAxis) {
   EXPECT_THROW(concat({}, 0), Error);
 }
 
+TEST(Ops, MaskedReductionsSkipMaskedElementsAndGiveZeroForEmptyRows) {
+  cpu::CpuBackend be(1);
+  // x (2, 3, 2) reduced over axis 1 with a (2, 3) mask; the second batch is fully masked.
+  const std::vector<double> xv{1, -1, 5, 2, -4, 7, 3, 3, 3, 3, 3, 3};
+  const std::vector<int32_t> mv{1, 0, 1, 0, 0, 0};
+  auto inputs = [&] {
+    return std::pair{Tensor::from_host(be, {2, 3, 2}, std::span<const double>(xv)).requires_grad_(),
+                     Tensor::from_host(be, {2, 3}, std::span<const int32_t>(mv))};
+  };
+  {
+    auto [x, m] = inputs();
+    Tensor s = masked_sum(x, m, 1);
+    EXPECT_EQ(s.to_host_f64(), (std::vector<double>{1 - 4, -1 + 7, 0, 0}));
+    backward(sum(sum(s, 1), 0));
+    EXPECT_EQ(x.grad().to_host_f64(), (std::vector<double>{1, 1, 0, 0, 1, 1, 0, 0, 0, 0, 0, 0}));
+  }
+  {
+    auto [x, m] = inputs();
+    Tensor mu = masked_mean(x, m, 1);
+    EXPECT_EQ(mu.to_host_f64(), (std::vector<double>{-1.5, 3, 0, 0}));
+    backward(sum(sum(mu, 1), 0));
+    EXPECT_EQ(x.grad().to_host_f64(), (std::vector<double>{0.5, 0.5, 0, 0, 0.5, 0.5, 0, 0, 0, 0, 0, 0}));
+  }
+  {
+    auto [x, m] = inputs();
+    MaxResult mx = masked_max(x, m, 1);
+    EXPECT_EQ(mx.values.to_host_f64(), (std::vector<double>{1, 7, 0, 0}));  // 5 is masked out
+    EXPECT_EQ(mx.indices.to_host_i32(), (std::vector<int32_t>{0, 2, -1, -1}));
+    backward(sum(sum(mx.values, 1), 0));
+    EXPECT_EQ(x.grad().to_host_f64(), (std::vector<double>{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0}));
+  }
+  {
+    // A mask of x's own shape: per element.
+    auto [x, m] = inputs();
+    const std::vector<int32_t> full{0, 1, 1, 1, 0, 0, 0, 0, 0, 0, 0, 1};
+    Tensor mf = Tensor::from_host(be, {2, 3, 2}, std::span<const int32_t>(full));
+    EXPECT_EQ(masked_sum(x, mf, 1).to_host_f64(), (std::vector<double>{5, 1, 0, 3}));
+    EXPECT_EQ(masked_max(x, mf, 1).indices.to_host_i32(), (std::vector<int32_t>{1, 1, -1, 2}));
+    EXPECT_THROW(masked_sum(x, Tensor::zeros(be, {2, 3}, DType::I32), 2), Error);  // neither shape
+    EXPECT_THROW(masked_sum(x, Tensor::zeros(be, {2, 3}), 1), Error);               // not i32
+  }
+}
+
 }  // namespace
 }  // namespace trafficloc::tensor

@@ -1,4 +1,4 @@
-// CPU kernels: axis reductions, softmax, LayerNorm, L2 normalisation.
+// CPU kernels: axis reductions (plain and masked), softmax, LayerNorm, L2 normalisation.
 #include <cmath>
 #include <limits>
 
@@ -50,6 +50,66 @@ void CpuKernels::reduce_backward(ReduceOp op, const Tensor& gy, const Tensor& ar
       const int64_t oi = o * inner + i;
       if (op == ReduceOp::Max) px[e] = pi[oi] == k ? pg[oi] : T(0);
       else px[e] = op == ReduceOp::Mean ? pg[oi] / T(n) : pg[oi];
+    }
+  });
+}
+
+void CpuKernels::masked_reduce(ReduceOp op, const Tensor& x, const Tensor& mask,
+                               bool mask_broadcast, int64_t outer, int64_t n, int64_t inner,
+                               const Tensor& y, const Tensor& aux) {
+  const int nt = threads_of(x);
+  real_dispatch(x, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* px = ptr<T>(x);
+    const int32_t* pm = ptr<int32_t>(mask);
+    T* py = ptr<T>(y);
+    int32_t* pa = ptr<int32_t>(aux);
+#pragma omp parallel for num_threads(nt) if (outer * n * inner > (1 << 15))
+    for (int64_t oi = 0; oi < outer * inner; ++oi) {
+      const int64_t o = oi / inner, i = oi % inner;
+      const T* row = px + o * n * inner + i;
+      const int32_t* mrow = mask_broadcast ? pm + o * n : pm + o * n * inner + i;
+      const int64_t mstep = mask_broadcast ? 1 : inner;
+      T acc = 0;
+      int32_t count = 0, at = -1;
+      for (int64_t k = 0; k < n; ++k) {
+        if (mrow[k * mstep] == 0) continue;
+        const T v = row[k * inner];
+        if (op == ReduceOp::Max) {
+          if (at < 0 || v > acc) { acc = v; at = static_cast<int32_t>(k); }
+        } else {
+          acc += v;
+          ++count;
+        }
+      }
+      if (op == ReduceOp::Mean && count > 0) acc /= T(count);
+      py[oi] = acc;
+      pa[oi] = op == ReduceOp::Max ? at : count;
+    }
+  });
+}
+
+void CpuKernels::masked_reduce_backward(ReduceOp op, const Tensor& gy, const Tensor& mask,
+                                        bool mask_broadcast, const Tensor& aux, int64_t outer,
+                                        int64_t n, int64_t inner, const Tensor& gx) {
+  const int nt = threads_of(gy);
+  real_dispatch(gy, [&](auto tag_) {
+    using T = decltype(tag_);
+    const T* pg = ptr<T>(gy);
+    const int32_t* pm = ptr<int32_t>(mask);
+    const int32_t* pa = ptr<int32_t>(aux);
+    T* px = ptr<T>(gx);
+    const int64_t total = outer * n * inner;
+#pragma omp parallel for num_threads(nt) if (total > (1 << 15))
+    for (int64_t e = 0; e < total; ++e) {
+      const int64_t i = e % inner, k = (e / inner) % n, o = e / (inner * n);
+      const int64_t oi = o * inner + i;
+      if (op == ReduceOp::Max) {
+        px[e] = pa[oi] == k ? pg[oi] : T(0);
+      } else {
+        const bool kept = pm[mask_broadcast ? o * n + k : e] != 0;
+        px[e] = !kept ? T(0) : (op == ReduceOp::Mean ? pg[oi] / T(pa[oi]) : pg[oi]);
+      }
     }
   });
 }

@@ -1,4 +1,4 @@
-// Vulkan kernels: reductions, softmax, LayerNorm, L2 normalisation.
+// Vulkan kernels: reductions (plain and masked), softmax, LayerNorm, L2 normalisation.
 #include "dispatch.hpp"
 #include "vulkan_kernels.hpp"
 
@@ -18,6 +18,22 @@ void VulkanKernels::reduce_backward(ReduceOp op, const Tensor& gy, const Tensor&
   struct { uint32_t outer, n, inner, gy_off, i_off, gx_off, op; } p{
       u32(outer), u32(n), u32(inner), off(gy), off(idx), off(gx), uint32_t(op)};
   run_1d<shaders::nn_reduce_backward>(gy, {rd(gy), rd(idx), wr(gx)}, p, outer * n * inner, 256);
+}
+
+void VulkanKernels::masked_reduce(ReduceOp op, const Tensor& x, const Tensor& mask,
+                                  bool mask_broadcast, int64_t outer, int64_t n, int64_t inner,
+                                  const Tensor& y, const Tensor& aux) {
+  struct { uint32_t outer, n, inner, x_off, m_off, y_off, a_off, op, mask_broadcast; } p{
+      u32(outer), u32(n), u32(inner), off(x), off(mask), off(y), off(aux), uint32_t(op), mask_broadcast ? 1u : 0u};
+  run_1d<shaders::nn_masked_reduce>(x, {rd(x), rd(mask), wr(y), wr(aux)}, p, outer * inner, 64);
+}
+
+void VulkanKernels::masked_reduce_backward(ReduceOp op, const Tensor& gy, const Tensor& mask,
+                                           bool mask_broadcast, const Tensor& aux, int64_t outer,
+                                           int64_t n, int64_t inner, const Tensor& gx) {
+  struct { uint32_t outer, n, inner, gy_off, m_off, a_off, gx_off, op, mask_broadcast; } p{
+      u32(outer), u32(n), u32(inner), off(gy), off(mask), off(aux), off(gx), uint32_t(op), mask_broadcast ? 1u : 0u};
+  run_1d<shaders::nn_masked_reduce_backward>(gy, {rd(gy), rd(mask), rd(aux), wr(gx)}, p, outer * n * inner, 256);
 }
 
 void VulkanKernels::softmax(bool log, const Tensor& x, const Tensor& y, int64_t rows, int64_t cols) {
