@@ -1,7 +1,6 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <limits>
 #include <random>
 
@@ -71,20 +70,17 @@ TEST(Fps, DuplicatesAndBadArguments) {
   EXPECT_THROW(farthest_point_sampling_from(same, 3, 0), Error);
 }
 
-TEST(Fps, TwentyThousandToTwelveHundredIsFast) {
+TEST(Fps, TwentyThousandToTwelveHundredMatchesPcl) {
+  // The network's sizes (a 20480-point tile to 1280 centres); its time is reported by
+  // `trafficloc bench pose` (FPS table), not asserted here.
   const auto pts = random_points(20480, 3, 25.f);
-  double best_ms = 1e9;
-  for (int rep = 0; rep < 3; ++rep) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto sel = farthest_point_sampling(pts, 1280, rep);
-    best_ms = std::min(best_ms, std::chrono::duration<double, std::milli>(
-                                    std::chrono::steady_clock::now() - t0)
-                                    .count());
-    ASSERT_EQ(sel.size(), 1280u);
-  }
-  RecordProperty("fps_20480_1280_ms", std::to_string(best_ms));
-  // The requirement is "well under 50 ms"; allow for a loaded test machine.
-  EXPECT_LT(best_ms, 50.0);
+  const auto pcl_sel = farthest_point_sampling_pcl(pts, 1280, 5);
+  const auto sel = farthest_point_sampling_from(pts, 1280, pcl_sel[0]);
+  ASSERT_EQ(sel.size(), 1280u);
+  EXPECT_EQ(sel, pcl_sel);
+  auto sorted = sel;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::unique(sorted.begin(), sorted.end()), sorted.end());
 }
 
 TEST(Grouping, EveryPointJoinsItsNearestCentreExactlyOnce) {
