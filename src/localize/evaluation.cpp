@@ -75,6 +75,7 @@ EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
       r.verdict.flagged += flagged;
       r.verdict.flagged_failures += failure && flagged;
       errors.push_back(ires.errors);
+      if (o.on_image) o.on_image(ires, loc, image, map);
       r.images.push_back(std::move(ires));
       if (o.progress) o.progress(++done, total);
     }

@@ -11,6 +11,8 @@
 
 namespace trafficloc::localize {
 
+struct ImageResult;
+
 struct EvalOptions {
   std::string data;
   std::string split;            // T1-T7, T1-T7_hard, T10, val (held-out train images) or another split of the index
@@ -19,6 +21,8 @@ struct EvalOptions {
   int validation_every_groups = 8;  // "val": train images whose capture group is a multiple of this
   LocalizeOptions localize;
   std::function<void(int done, int total)> progress;
+  // Called after each image with its result, the localization and the inputs (for pictures).
+  std::function<void(const ImageResult&, const Localization&, const RgbImage& image, const PointCloud& map)> on_image;
 };
 
 struct ImageResult {
