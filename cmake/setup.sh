@@ -3,7 +3,9 @@
 #   bash cmake/setup.sh demo   install packages, build (Release), run the default job
 #   bash cmake/setup.sh test   install packages, build (Release), run the whole test suite
 #   bash cmake/setup.sh build  install packages and build only
-# Environment: BUILD_DIR (default: build), JOBS (default: nproc).
+#   bash cmake/setup.sh fuzz   also install cmake/packages-fuzz.txt (clang, libFuzzer), build the
+#                              fuzz targets in build-fuzz and write their seeds (docs/fuzzing.md)
+# Environment: BUILD_DIR (default: build; build-fuzz for fuzz), JOBS (default: nproc).
 set -euo pipefail
 
 mode="${1:-demo}"
@@ -12,8 +14,8 @@ build_dir="${BUILD_DIR:-$root/build}"
 jobs="${JOBS:-$(nproc)}"
 
 install_packages() {
-  local wanted missing=()
-  mapfile -t wanted < <(grep -v '^\s*#' "$root/cmake/packages.txt" | awk 'NF {print $1}')
+  local list="${1:-$root/cmake/packages.txt}" wanted missing=()
+  mapfile -t wanted < <(grep -v '^\s*#' "$list" | awk 'NF {print $1}')
   for p in "${wanted[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
   done
@@ -44,6 +46,14 @@ case "$mode" in
     install_packages; build
     cd "$build_dir"
     ctest --output-on-failure --timeout 900 --parallel "$jobs" ;;
+  fuzz)
+    install_packages; install_packages "$root/cmake/packages-fuzz.txt"
+    build_dir="${BUILD_DIR:-$root/build-fuzz}"
+    cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DTRAFFICLOC_BUILD_TESTS=ON -DTRAFFICLOC_FUZZ=ON \
+      -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++
+    cmake --build "$build_dir" --parallel "$jobs" --target trafficloc_fuzz_seeds \
+      fuzz_pcd fuzz_ply fuzz_image fuzz_dataset_json fuzz_model_file fuzz_tfjs
+    "$build_dir/tests/fuzz/trafficloc_fuzz_seeds" "$build_dir/fuzz/seeds" ;;
   *)
-    echo "usage: bash cmake/setup.sh [demo|test|build]" >&2; exit 2 ;;
+    echo "usage: bash cmake/setup.sh [demo|test|build|fuzz]" >&2; exit 2 ;;
 esac

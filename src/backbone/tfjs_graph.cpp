@@ -141,8 +141,14 @@ TfjsGraph TfjsGraph::load(const std::string& json_path) {
         t.name = w.at("name").get<std::string>();
         t.dtype = w.at("dtype").get<std::string>();
         for (const json& d : w.at("shape")) t.shape.push_back(as_int(d, json_path));
-        for (int64_t d : t.shape) TL_CHECK(d >= 0, json_path << ": weight '" << t.name << "' has a negative dimension");
-        const std::size_t n = std::size_t(t.numel());
+        // The element count, without overflow: it must fit the weight bytes (checked below).
+        std::size_t n = 1;
+        for (int64_t d : t.shape) {
+          TL_CHECK(d >= 0, json_path << ": weight '" << t.name << "' has a negative dimension");
+          TL_CHECK(d == 0 || n <= (std::size_t(1) << 40) / std::size_t(d),
+                   json_path << ": weight '" << t.name << "' has an impossibly large shape");
+          n *= std::size_t(d);
+        }
         std::string stored = t.dtype;
         float scale = 1.f, minimum = 0.f;
         if (w.contains("quantization") && !w["quantization"].is_null()) {
@@ -158,7 +164,7 @@ TfjsGraph TfjsGraph::load(const std::string& json_path) {
         TL_CHECK(es != 0, json_path << ": weight '" << t.name << "' is stored as unsupported dtype '" << stored << "'");
         TL_CHECK(t.dtype == "float32" || (t.dtype == "int32" && stored == "int32"),
                  json_path << ": weight '" << t.name << "' has unsupported dtype '" << t.dtype << "'");
-        TL_CHECK(offset + n * es <= data.size(),
+        TL_CHECK(n <= (data.size() - offset) / es,
                  files << ": " << data.size() << " bytes, but the manifest of " << json_path << " needs more (weight '"
                        << t.name << "' ends at byte " << offset + n * es << "): truncated, or not this manifest's file?");
         const unsigned char* src = reinterpret_cast<const unsigned char*>(data.data()) + offset;

@@ -1,5 +1,6 @@
 #include "point_cloud_header.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
@@ -65,7 +66,13 @@ void check_pcd_header(const std::string& path) {
   for (const std::string& line : h.lines) {
     if (line.empty() || line[0] == '#') continue;
     std::vector<std::string> w = words(line);
+    // PCL's reader crashes on a line of blanks (an empty line it skips).
+    TL_CHECK(!w.empty(), what << " '" << path << "': a line of blanks in the PCD header");
     const std::string key = w.front();
+    // PCL's reader crashes on some lines it does not know: hand it only the keywords of the format.
+    static const char* const known[] = {"VERSION", "FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH", "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+    TL_CHECK(std::find(std::begin(known), std::end(known), key) != std::end(known),
+             what << " '" << path << "': unknown PCD header line '" << line.substr(0, 40) << "'");
     w.erase(w.begin());
     keys[key] = w;
   }
@@ -96,7 +103,8 @@ void check_pcd_header(const std::string& path) {
   }
   const std::uint64_t width = positive_integer(need("WIDTH").front(), "WIDTH");
   const std::uint64_t height = keys.count("HEIGHT") ? positive_integer(need("HEIGHT").front(), "HEIGHT") : 1;
-  TL_CHECK(width > 0 && height > 0 && width <= (1ull << 32) && height <= (1ull << 32),
+  // PCL keeps width, height and the point count in 32 bits.
+  TL_CHECK(width > 0 && height > 0 && width < (1ull << 32) && height < (1ull << 32) && width * height < (1ull << 32),
            what << " '" << path << "': WIDTH " << width << " x HEIGHT " << height << " is not a point count");
   const std::uint64_t points = width * height;
   if (keys.count("POINTS"))
@@ -173,6 +181,7 @@ void check_ply_header(const std::string& path) {
   TL_CHECK(format == "ascii" || format == "binary_little_endian" || format == "binary_big_endian",
            what << " '" << path << "': PLY format '" << format << "' (ascii or binary)");
   TL_CHECK(seen_vertex && vertices > 0, what << " '" << path << "': the PLY file has no vertices");
+  TL_CHECK(vertices < (1ull << 32), what << " '" << path << "': " << vertices << " vertices is not a point count");
   const std::uint64_t file_bytes = std::filesystem::file_size(path);
   const std::uint64_t rest = file_bytes > h.end ? file_bytes - h.end : 0;
   if (format != "ascii" && fixed_size && vertex_first)

@@ -1,7 +1,10 @@
 #include "trafficloc/io/dataset_format.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <fstream>
+#include <limits>
+#include <type_traits>
 #include <nlohmann/json.hpp>
 
 #include "trafficloc/core/error.hpp"
@@ -20,10 +23,52 @@ json pose_json(const Pose& p) {
 }
 
 template <class T>
+struct is_number_vector : std::false_type {};
+template <class E>
+struct is_number_vector<std::vector<E>> : std::bool_constant<std::is_arithmetic_v<E> && !std::is_same_v<E, bool>> {};
+
+// One JSON value as T; false for a number out of T's range, which nlohmann's get<T>() would
+// convert with undefined behaviour (get<int>() of 1e20). Other mismatches throw json::exception.
+template <class T>
+bool value_as(const json& v, T& out) {
+  if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
+    if (!v.is_number()) return false;
+    if constexpr (std::is_floating_point_v<T>) {
+      const double d = v.get<double>();
+      if (!std::isfinite(d) || std::abs(d) > double(std::numeric_limits<T>::max())) return false;
+    } else if (v.is_number_unsigned()) {
+      if (v.get<std::uint64_t>() > std::uint64_t(std::numeric_limits<T>::max())) return false;
+    } else {
+      if (!v.is_number_integer()) return false;
+      const std::int64_t i = v.get<std::int64_t>();
+      if constexpr (std::is_unsigned_v<T>) {
+        if (i < 0 || std::uint64_t(i) > std::numeric_limits<T>::max()) return false;
+      } else if (i < std::numeric_limits<T>::min() || i > std::numeric_limits<T>::max()) {
+        return false;
+      }
+    }
+    out = v.get<T>();
+    return true;
+  } else if constexpr (is_number_vector<T>::value) {
+    if (!v.is_array()) return false;
+    out.resize(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (!value_as(v[i], out[i])) return false;
+    return true;
+  } else {
+    out = v.get<T>();
+    return true;
+  }
+}
+
+template <class T>
 T field(const json& j, const char* key, const std::string& where) {
   TL_CHECK(j.is_object() && j.contains(key), where << ": missing field '" << key << "'");
   try {
-    return j.at(key).get<T>();
+    T out{};
+    TL_CHECK(value_as(j.at(key), out),
+             where << ": field '" << key << "' has the wrong type or is out of range: " << j.at(key).dump().substr(0, 60));
+    return out;
   } catch (const json::exception& e) {
     TL_CHECK(false, where << ": field '" << key << "' has the wrong type (" << e.what() << ")");
   }
@@ -72,7 +117,10 @@ json vec_json(const Eigen::Vector3f& v) { return {v.x(), v.y(), v.z()}; }
 template <class V>
 V vec_from(const json& j, const std::string& where) {
   TL_CHECK(j.is_array() && j.size() == 3, where << ": expected a 3-vector");
-  return V(j[0].get<typename V::Scalar>(), j[1].get<typename V::Scalar>(), j[2].get<typename V::Scalar>());
+  V v;
+  for (int i = 0; i < 3; ++i)
+    TL_CHECK(value_as(j[i], v[i]), where << ": expected a 3-vector of numbers, got " << j.dump().substr(0, 60));
+  return v;
 }
 
 json read_json(const std::string& path) {

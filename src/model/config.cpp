@@ -1,5 +1,8 @@
 #include "trafficloc/model/config.hpp"
 
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 
 #include "trafficloc/core/error.hpp"
@@ -72,31 +75,51 @@ ModelConfig model_config_from_json(const std::string& text) {
   } catch (const std::exception& e) {
     throw Error(std::string("model config: malformed JSON (") + e.what() + ")");
   }
+  // Numbers by hand: nlohmann's get<int>() of 1e20 or get<float>() of 1e300 is undefined behaviour.
+  const auto integer = [&](const char* key) -> int {
+    const nlohmann::json& v = j.at(key);
+    constexpr std::int64_t lo = std::numeric_limits<int>::min(), hi = std::numeric_limits<int>::max();
+    const bool ok = v.is_number_unsigned() ? v.get<std::uint64_t>() <= std::uint64_t(hi)
+                                           : v.is_number_integer() && v.get<std::int64_t>() >= lo && v.get<std::int64_t>() <= hi;
+    TL_CHECK(ok, "model config: '" << key << "' is not an integer in range: " << v.dump());
+    return v.get<int>();
+  };
+  const auto number = [&](const char* key) -> float {
+    const nlohmann::json& v = j.at(key);
+    TL_CHECK(v.is_number() && std::abs(v.get<double>()) <= std::numeric_limits<float>::max(),
+             "model config: '" << key << "' is not a number in range: " << v.dump());
+    return v.get<float>();
+  };
   ModelConfig c;
   try {
+    TL_CHECK(j.is_object(), "model config: not a JSON object");
     c.preset = j.at("preset").get<std::string>();
-    c.image_width = j.at("image_width").get<int>();
-    c.image_height = j.at("image_height").get<int>();
-    c.patch_stride = j.at("patch_stride").get<int>();
+    c.image_width = integer("image_width");
+    c.image_height = integer("image_height");
+    c.patch_stride = integer("patch_stride");
     c.backbone = j.at("backbone").get<std::string>();
     c.freeze_backbone = j.at("freeze_backbone").get<bool>();
-    const auto ch = j.at("encoder_channels").get<std::vector<int>>();
-    TL_CHECK(ch.size() == 4, "model config: encoder_channels needs 4 values");
-    for (int i = 0; i < 4; ++i) c.encoder_channels[i] = ch[i];
-    c.fine_stride = j.at("fine_stride").get<int>();
-    c.fine_channels = j.at("fine_channels").get<int>();
-    c.window = j.at("window").get<int>();
-    c.points = j.at("points").get<int>();
-    c.groups = j.at("groups").get<int>();
-    c.knn = j.at("knn").get<int>();
-    c.point_channels = j.at("point_channels").get<int>();
-    c.local_layers = j.at("local_layers").get<int>();
-    c.dim = j.at("dim").get<int>();
-    c.heads = j.at("heads").get<int>();
-    c.fusion_blocks = j.at("fusion_blocks").get<int>();
-    c.mlp_ratio = j.at("mlp_ratio").get<int>();
-    c.coarse_temperature = j.at("coarse_temperature").get<float>();
-    c.fine_temperature = j.at("fine_temperature").get<float>();
+    const nlohmann::json& ch = j.at("encoder_channels");
+    TL_CHECK(ch.is_array() && ch.size() == 4, "model config: encoder_channels needs 4 values");
+    for (int i = 0; i < 4; ++i) {
+      TL_CHECK(ch[i].is_number_unsigned() && ch[i].get<std::uint64_t>() <= std::uint64_t(std::numeric_limits<int>::max()),
+               "model config: encoder_channels holds " << ch[i].dump());
+      c.encoder_channels[i] = ch[i].get<int>();
+    }
+    c.fine_stride = integer("fine_stride");
+    c.fine_channels = integer("fine_channels");
+    c.window = integer("window");
+    c.points = integer("points");
+    c.groups = integer("groups");
+    c.knn = integer("knn");
+    c.point_channels = integer("point_channels");
+    c.local_layers = integer("local_layers");
+    c.dim = integer("dim");
+    c.heads = integer("heads");
+    c.fusion_blocks = integer("fusion_blocks");
+    c.mlp_ratio = integer("mlp_ratio");
+    c.coarse_temperature = number("coarse_temperature");
+    c.fine_temperature = number("fine_temperature");
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("model config: ") + e.what());
   }

@@ -280,7 +280,7 @@ ModelFileContents read_model_file(const std::string& path) {
   const auto size = static_cast<std::uint64_t>(file.size());
   const unsigned char* p = file.data();
   if (size < kPrelude) {
-    TL_CHECK(std::memcmp(p, kMagic, std::min<std::size_t>(file.size(), sizeof kMagic)) != 0,
+    TL_CHECK(size > 0 && std::memcmp(p, kMagic, std::min<std::size_t>(file.size(), sizeof kMagic)) != 0,
              where << ": truncated: expected at least " << kPrelude << " bytes, file has " << size);
     TL_CHECK(false, where << ": not a trafficloc model file (bad magic)");
   }

@@ -1,0 +1,97 @@
+// Fuzz entries of the network files: model files and checkpoints, the TF.js importer.
+#include <cstring>
+
+#include "entry_support.hpp"
+#include "fuzz_entries.hpp"
+#include "tiny_models.hpp"
+#include "trafficloc/backbone/mobilenet_backbone.hpp"
+#include "trafficloc/backbone/tfjs_graph.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/model/config.hpp"
+#include "trafficloc/model/model_loading.hpp"
+#include "trafficloc/nn/adam.hpp"
+#include "trafficloc/nn/checkpoint.hpp"
+#include "trafficloc/nn/model_file.hpp"
+
+namespace trafficloc::fuzz {
+namespace {
+
+cpu::CpuBackend& backend() {
+  static cpu::CpuBackend be(1);
+  return be;
+}
+
+// Networks the model-file entry builds from a file's config: the scratch backbone (the
+// pretrained one reads models/centernet, which is not the file under test) and small sizes.
+// A larger valid config is not a parser problem, only a bigger allocation.
+struct FuzzModelLimits {
+  int max_pixels = 128 * 128, max_channels = 64, max_points = 1024, max_layers = 4, max_ratio = 4;
+};
+constexpr FuzzModelLimits kFuzzModelLimits;
+
+bool small_enough(const model::ModelConfig& c) {
+  const FuzzModelLimits& l = kFuzzModelLimits;
+  bool ok = c.backbone == "scratch" && std::int64_t(c.image_width) * c.image_height <= l.max_pixels &&
+            c.fine_channels <= l.max_channels && c.point_channels <= l.max_channels && c.dim <= l.max_channels &&
+            c.points <= l.max_points && c.window <= 16 && c.local_layers <= l.max_layers &&
+            c.fusion_blocks <= l.max_layers && c.mlp_ratio <= l.max_ratio;
+  for (int ch : c.encoder_channels) ok = ok && ch <= l.max_channels;
+  return ok;
+}
+
+bool read_model(const std::uint8_t* data, std::size_t size) {
+  const std::string path = write_file("model.tlm", data, size);
+  return guarded([&] {
+    const nn::ModelFileContents c = nn::read_model_file(path);
+    if (c.kind == "checkpoint") {
+      TinyCheckpointModel net(nn::Scope::root(backend(), 1));
+      nn::Adam adam(net.parameters(), nn::AdamOptions{});
+      (void)nn::load_checkpoint(path, net, adam);
+      return;
+    }
+    if (c.kind == "weights" && !small_enough(model::model_config_from_json(c.config_json))) return;
+    (void)model::load_model(backend(), path);
+  });
+}
+
+}  // namespace
+
+bool parse_model_file(const std::uint8_t* data, std::size_t size) {
+  bool ok = read_model(data, size);
+  const std::string first_error = g_last_error;
+  if (size >= 32) {
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, data + size - 8, 8);
+    const std::uint64_t actual = nn::fnv1a64(data, size - 8);
+    if (stored != actual) {
+      std::vector<std::uint8_t> repaired(data, data + size);
+      std::memcpy(repaired.data() + size - 8, &actual, 8);
+      ok = read_model(repaired.data(), size) || ok;
+    }
+  }
+  g_last_error = ok ? "" : first_error;
+  return ok;
+}
+
+bool parse_tfjs(const std::uint8_t* data, std::size_t size) {
+  const auto* nul = size ? static_cast<const std::uint8_t*>(std::memchr(data, 0, size)) : nullptr;
+  const std::size_t json_bytes = nul ? std::size_t(nul - data) : size;
+  const std::string json = write_file("centernet.json", data, json_bytes);
+  std::error_code ec;
+  if (nul) write_file("w.bin", nul + 1, size - json_bytes - 1);
+  else std::filesystem::remove(scratch_dir() / "w.bin", ec);
+  const bool loaded = guarded([&] { (void)backbone::TfjsGraph::load(json); });
+  if (loaded) {
+    // The import walks the graph's nodes and weights; most small graphs stop at a missing node.
+    guarded([&] { backbone::MobileNetV3Backbone net(nn::Scope::root(backend(), 0), scratch_dir().string()); });
+    g_last_error.clear();
+  }
+  return loaded;
+}
+
+const std::vector<std::string>& model_target_names() {
+  static const std::vector<std::string> names = {"model_file", "tfjs"};
+  return names;
+}
+
+}  // namespace trafficloc::fuzz
