@@ -237,6 +237,7 @@ TEST_F(Generator, MapPointsAgreeWithTheRenderedDepth) {
 TEST_F(Generator, MovingObjectsAreAbsentFromTheMapAndMapOnlyCarsPresent) {
   const io::Dataset ds((base_ / "a").string());
   const auto settings = tiny_settings();
+  std::size_t near_map_only = 0;
   for (const auto& spec : settings.intersections) {
     const auto rec = ds.intersection(spec.name);
     const PointCloud map = ds.map(rec);
@@ -258,14 +259,18 @@ TEST_F(Generator, MovingObjectsAreAbsentFromTheMapAndMapOnlyCarsPresent) {
     }
     EXPECT_GT(moving, 0u);
     EXPECT_EQ(inside_moving, 0u) << spec.name;
-    std::size_t inside_map_only = 0, near_boxes = 0;
+    // Parked cars that left before the images: in the map. Those within 35 m of the centre are
+    // beside the LiDAR drive (30 m into every road); the tiny settings' old_town_01 has two,
+    // 30 and 33 m out, so the check below always runs.
     for (const auto& b : scene.map_only_boxes) {
-      if (b.centre.norm() > 25) continue;
-      ++near_boxes;
+      if (b.centre.norm() > 35) continue;
+      ++near_map_only;
       ObjectBox above = b;
       above.base_z += 0.3f;
-      for (const auto& p : map.xyz) inside_map_only += above.contains(p);
+      std::size_t inside = 0;
+      for (const auto& p : map.xyz) inside += above.contains(p);
+      EXPECT_GT(inside, 20u) << spec.name << ": a map-only car at " << b.centre.transpose();
     }
-    if (near_boxes > 0) EXPECT_GT(inside_map_only, 20u) << spec.name;
   }
+  ASSERT_GE(near_map_only, 2u) << "the tiny dataset must have map-only cars beside the drive";
 }
