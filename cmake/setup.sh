@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # One-step set-up for a fresh Debian 12 machine.
-#   bash cmake/setup.sh demo   install packages, build (Release), run the default job
+#   bash cmake/setup.sh demo   install packages, build (Release), localize the cameras of a
+#                              generated intersection with the shipped model (trafficloc demo)
 #   bash cmake/setup.sh test   install packages, build (Release), run the whole test suite
 #   bash cmake/setup.sh build  install packages and build only
 #   bash cmake/setup.sh fuzz   also install cmake/packages-fuzz.txt (clang, libFuzzer), build the
@@ -40,8 +41,7 @@ case "$mode" in
     install_packages; build ;;
   demo)
     install_packages; build
-    "$build_dir/trafficloc" devices
-    "$build_dir/trafficloc" bench gemm ;;
+    "$build_dir/trafficloc" demo --out "$build_dir/demo" ;;
   test)
     install_packages; build
     cd "$build_dir"

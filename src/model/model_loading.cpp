@@ -41,8 +41,8 @@ std::string default_model_path() {
   candidates.push_back(fs::path(TRAFFICLOC_SOURCE_DIR) / "models" / "trafficloc_edge.model");
   for (const fs::path& p : candidates)
     if (fs::exists(p)) return p.string();
-  throw Error("no model file given and the default models/trafficloc_edge.model was not found (use --model FILE; "
-              "models/trafficloc_edge_wip.model is a work-in-progress model, see docs/accuracy.md)");
+  throw Error("no model file given and the default models/trafficloc_edge.model was not found beside the executable "
+              "or in the source tree (use --model FILE or set TRAFFICLOC_MODEL)");
 }
 
 void save_model(const TrafficLocNet& net, const std::string& path, bool fp16) {

@@ -43,10 +43,16 @@ cli_failure(eval_bad_focal "expects gt or estimated" ${cli} eval --data ${small}
 cli_failure(eval_unknown_split "no split 'T99'" ${cli} eval --data ${small} --split T99 --model ${inter}/intersection.json)
 cli_failure(train_missing_data "dataset|cannot|not found|No such" ${cli} train --data ${small}/none --out ${small}/run)
 cli_failure(train_bad_preset "unknown model preset" ${cli} train --data ${small} --out ${small}/run --preset huge)
-# The committed work-in-progress model loads and runs the whole localization path on a
+# The shipped default model (no --model) loads and runs the whole localization path on a
 # generated image (its accuracy is in docs/accuracy.md, not asserted here).
-add_test(NAME cli.localize_with_committed_model
-  COMMAND ${cli} localize --model ${PROJECT_SOURCE_DIR}/models/trafficloc_edge_wip.model --map ${inter}/map.pcd
-          --image ${inter}/images/train_0000.png --hfov 90 --threads 1)
-set_tests_properties(cli.localize_with_committed_model PROPERTIES FIXTURES_REQUIRED small_dataset
+add_test(NAME cli.localize_with_default_model
+  COMMAND ${cli} localize --map ${inter}/map.pcd --image ${inter}/images/train_0000.png --hfov 90 --threads 1)
+set_tests_properties(cli.localize_with_default_model PROPERTIES FIXTURES_REQUIRED small_dataset
   PASS_REGULAR_EXPRESSION "verdict +(ok|uncertain|failed)" FAIL_REGULAR_EXPRESSION "error:")
+# The README's main job, on 3 of the 288 test cameras: generates the intersection, localizes
+# with the default model, prints a line per camera and the summary.
+add_test(NAME cli.demo
+  COMMAND ${cli} demo --out ${CMAKE_CURRENT_BINARY_DIR}/demo --every 96 --threads 1)
+set_tests_properties(cli.demo PROPERTIES TIMEOUT 600
+  PASS_REGULAR_EXPRESSION "test_0192.*registered \\(RRE < 10 deg, RTE < 5 m\\): [0-3] of 3 cameras"
+  FAIL_REGULAR_EXPRESSION "error:")
