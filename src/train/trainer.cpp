@@ -16,6 +16,7 @@
 #include "trafficloc/nn/model_file.hpp"
 #include "trafficloc/nn/schedule.hpp"
 #include "trafficloc/tensor/ops.hpp"
+#include "trafficloc/train/grad_clip.hpp"
 
 namespace trafficloc::train {
 
@@ -54,7 +55,7 @@ std::string options_json(const TrainOptions& o) {
   const LossSwitches& s = o.losses;
   return json{{"data", o.data}, {"init", o.init}, {"epochs", o.epochs}, {"images_per_tile", o.images_per_tile},
               {"max_intersections", o.max_intersections}, {"lr", o.lr}, {"lr_halve_every", o.lr_halve_every}, {"warmup_steps", o.warmup_steps},
-              {"weight_decay", o.weight_decay}, {"seed", o.seed}, {"validation_every_groups", o.validation_every_groups},
+              {"weight_decay", o.weight_decay}, {"clip_grad_norm", o.clip_grad_norm}, {"seed", o.seed}, {"validation_every_groups", o.validation_every_groups},
               {"augment", o.sampling.augment}, {"min_crop_scale", o.sampling.min_crop_scale},
               {"losses", {{"gal", s.gal}, {"gal_variant", s.gal_variant == GalVariant::bce ? "bce" : "l1"},
                           {"frustum", s.frustum}, {"icl", s.icl}, {"dta", s.dta}, {"fine", s.fine}, {"pairs", s.pairs},
@@ -68,6 +69,7 @@ std::string options_json(const TrainOptions& o) {
 TrainReport train(const TrainOptions& o, Backend& be) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
+  TL_CHECK(o.clip_grad_norm >= 0, "train: the gradient clipping norm must be >= 0 (0: off), got " << o.clip_grad_norm);
   io::Dataset data(o.data);
   const auto split = data.index().splits.find("train");
   TL_CHECK(split != data.index().splits.end() && !split->second.empty(), "train: dataset " << o.data << " has no train split");
@@ -135,7 +137,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     nn::save_checkpoint(ckpt.string(), net, adam, config_json, st.dump());
   };
   std::ofstream log(fs::path(o.out) / "log.csv", std::ios::app);
-  if (log.tellp() == 0) log << "step,epoch,lr,total,gal,frustum,coarse,dta,fine_ce,fine_l2,visible,pairs,samples_per_s,coarse_ce\n";
+  if (log.tellp() == 0) log << "step,epoch,lr,total,gal,frustum,coarse,dta,fine_ce,fine_l2,visible,pairs,samples_per_s,coarse_ce,grad_norm,clipped\n";
   if (!o.quiet)
     std::printf("train: %zu intersections, %zu train images, %lld parameters (%lld trainable), backend %s\n",
                 scenes.size(), train_images, (long long)net.parameter_count(),
@@ -154,6 +156,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   std::int64_t steps_this_run = 0;
   StepLosses avg;
   int avg_n = 0;
+  double norm_sum = 0, clipped_steps = 0;  // mean gradient norm (before clipping), share clipped
   for (; epoch < o.epochs; ++epoch, index_in_epoch = 0) {
     const std::vector<Pair> pairs = epoch_pairs(images_of_tile, o.images_per_tile, o.seed, epoch);
     const float epoch_lr = nn::step_decay_lr(o.lr, epoch, o.lr_halve_every, 0.5f);
@@ -172,6 +175,8 @@ TrainReport train(const TrainOptions& o, Backend& be) {
       adam.set_lr(o.warmup_steps > 0 ? nn::warmup_lr(epoch_lr, step, o.warmup_steps) : epoch_lr);
       adam.zero_grad();
       const StepLosses l = train_step(net, s, o.losses, rng);
+      const ClipResult clip = o.clip_grad_norm > 0 ? clip_grad_norm(adam.parameters(), o.clip_grad_norm)
+                                                   : ClipResult{grad_norm(adam.parameters()), false};
       adam.step();
       ++step;
       ++steps_this_run;
@@ -180,25 +185,29 @@ TrainReport train(const TrainOptions& o, Backend& be) {
       avg.gal += l.gal, avg.frustum += l.frustum, avg.coarse += l.coarse, avg.dta += l.dta;
       avg.fine_ce += l.fine_ce, avg.fine_l2 += l.fine_l2, avg.visible += l.visible, avg.pairs += l.pairs;
       avg.coarse_ce += l.coarse_ce;
+      norm_sum += clip.norm;
+      clipped_steps += clip.clipped ? 1 : 0;
       ++avg_n;
       if (step % 20 == 0) {
         const double n = avg_n;
         log << step << ',' << epoch << ',' << adam.lr() << ',' << avg.total() / n << ',' << avg.gal / n << ','
             << avg.frustum / n << ',' << avg.coarse / n << ',' << avg.dta / n << ',' << avg.fine_ce / n << ','
             << avg.fine_l2 / n << ',' << avg.visible / n << ',' << avg.pairs / n << ',' << rate << ','
-            << avg.coarse_ce / n << '\n';
+            << avg.coarse_ce / n << ',' << norm_sum / n << ',' << clipped_steps / n << '\n';
         log.flush();
         if (!o.quiet) {
           const double left = double(pairs.size() - index_in_epoch) + double(o.epochs - epoch - 1) * double(pairs.size());
           std::printf("epoch %d/%d  step %lld  [%lld/%zu]  loss %.3f (gal %.3f frus %.3f icl %.3f dta %.3f fce %.3f fl2 %.3f)"
-                      "  %.2f samples/s  eta %.0f min\n",
+                      "  |grad| %.3f  %.2f samples/s  eta %.0f min\n",
                       epoch + 1, o.epochs, (long long)step, (long long)index_in_epoch + 1, pairs.size(), avg.total() / n,
-                      avg.gal / n, avg.frustum / n, avg.coarse / n, avg.dta / n, avg.fine_ce / n, avg.fine_l2 / n, rate,
-                      left / rate / 60);
+                      avg.gal / n, avg.frustum / n, avg.coarse / n, avg.dta / n, avg.fine_ce / n, avg.fine_l2 / n, norm_sum / n,
+                      rate, left / rate / 60);
           std::fflush(stdout);
         }
         avg = {};
         avg_n = 0;
+        norm_sum = 0;
+        clipped_steps = 0;
       }
       const bool out_of_time = o.max_minutes > 0 && elapsed > o.max_minutes * 60;
       if (step % o.checkpoint_every == 0 || out_of_time) {

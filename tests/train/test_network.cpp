@@ -23,24 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-TrainingSample first_sample(const model::ModelConfig& cfg) {
-  io::Dataset data(test::small_dataset());
-  const io::IntersectionRecord rec = data.intersection("old_town_02");
-  const PointCloud map = data.map(rec);
-  const auto tiles = make_tiles(map);
-  const io::TileRecord& tr = rec.tiles.front();
-  for (const Tile& t : tiles)
-    if ((t.min_corner - tr.min_corner).norm() < 1e-3f) {
-      const std::size_t best = std::max_element(tr.fractions.begin(), tr.fractions.end()) - tr.fractions.begin();
-      const int img = tr.images[best];
-      const DepthMap depth = data.depth(rec, img);
-      SampleOptions so;
-      so.augment = false;  // the tile's best view: every loss term has pairs to work on
-      return make_training_sample(cfg, data.image(rec, img), &depth, rec.images[img].K, rec.images[img].T_cam_world, map, t,
-                                  so, 9);
-    }
-  throw Error("no tile");
-}
+TrainingSample first_sample(const model::ModelConfig& cfg) { return test::best_view_sample(cfg); }
 
 TEST(Network, EveryParameterGetsAGradient) {
   const model::ModelConfig cfg = test::tiny_config();

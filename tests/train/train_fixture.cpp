@@ -2,7 +2,12 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/geometry/tiling.hpp"
+#include "trafficloc/io/dataset.hpp"
 
 #include "trafficloc/sim/dataset_generator.hpp"
 
@@ -39,6 +44,25 @@ model::ModelConfig tiny_config() {
   c.heads = 2;
   c.fusion_blocks = 1;
   return c;
+}
+
+train::TrainingSample best_view_sample(const model::ModelConfig& cfg) {
+  io::Dataset data(small_dataset());
+  const io::IntersectionRecord rec = data.intersection("old_town_02");
+  const PointCloud map = data.map(rec);
+  const auto tiles = make_tiles(map);
+  const io::TileRecord& tr = rec.tiles.front();
+  for (const Tile& t : tiles)
+    if ((t.min_corner - tr.min_corner).norm() < 1e-3f) {
+      const std::size_t best = std::max_element(tr.fractions.begin(), tr.fractions.end()) - tr.fractions.begin();
+      const int img = tr.images[best];
+      const DepthMap depth = data.depth(rec, img);
+      train::SampleOptions so;
+      so.augment = false;
+      return train::make_training_sample(cfg, data.image(rec, img), &depth, rec.images[img].K,
+                                         rec.images[img].T_cam_world, map, t, so, 9);
+    }
+  throw Error("no tile");
 }
 
 }  // namespace trafficloc::test

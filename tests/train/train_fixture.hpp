@@ -4,6 +4,7 @@
 #include <string>
 
 #include "trafficloc/model/config.hpp"
+#include "trafficloc/train/training_sample.hpp"
 
 namespace trafficloc::test {
 
@@ -11,5 +12,8 @@ namespace trafficloc::test {
 const std::string& small_dataset();
 // A tiny network configuration that trains in seconds on a CPU.
 model::ModelConfig tiny_config();
+// The first tile of the train intersection with its best view, unaugmented: every loss term has
+// pairs to work on.
+train::TrainingSample best_view_sample(const model::ModelConfig& cfg);
 
 }  // namespace trafficloc::test
