@@ -157,6 +157,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     s.used = int(used.size()) < o.top_tiles;
     if (s.used) {
       used.push_back(cand[r].matches);
+      if (o.prosac) used.back().quality = cand[r].confidence;
       used_tiles.push_back(r);
     }
     out.tiles.push_back(s);
@@ -168,8 +169,8 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   pnp.seed = o.seed;
   FocalSearchOptions focal;
   focal.pnp = pnp;
-  const MultiTileEstimate est = K ? estimate_pose_multi_tile(used, *K, pnp)
-                                  : estimate_pose_multi_tile_unknown_focal(used, image.width, image.height, focal);
+  const MultiTileEstimate est = K ? estimate_pose_multi_tile(used, *K, pnp, o.final_solve)
+                                  : estimate_pose_multi_tile_unknown_focal(used, image.width, image.height, focal, o.final_solve);
   out.times.pose_ms = ms_since(t0);
   out.pose = est.overall;
   std::vector<std::size_t> offset(used.size() + 1, 0);

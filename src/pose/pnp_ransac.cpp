@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numeric>
 
 #include "absolute_pose_estimator.hpp"
 #include "match_checks.hpp"
@@ -17,9 +18,8 @@
 namespace trafficloc {
 namespace {
 
-bool opencv_epnp_ransac(const std::vector<Eigen::Vector2d>& pixels,
-                        const std::vector<Eigen::Vector3d>& points, const Intrinsics& K,
-                        const PnpOptions& options, Pose& pose) {
+bool opencv_epnp_ransac(const std::vector<Eigen::Vector2d>& pixels, const std::vector<Eigen::Vector3d>& points,
+                        const Intrinsics& K, const PnpOptions& options, Pose& pose) {
   std::vector<cv::Point2d> img;
   std::vector<cv::Point3d> obj;
   for (std::size_t i = 0; i < pixels.size(); ++i) {
@@ -32,9 +32,8 @@ bool opencv_epnp_ransac(const std::vector<Eigen::Vector2d>& pixels,
   cv::theRNG().state = options.seed ? options.seed : 0x12345678u;  // OpenCV's sampler
   bool ok = false;
   try {
-    ok = cv::solvePnPRansac(obj, img, Kcv, cv::noArray(), rvec, tvec, false,
-                            options.max_iterations, float(options.reprojection_threshold),
-                            options.confidence, inliers, cv::SOLVEPNP_EPNP);
+    ok = cv::solvePnPRansac(obj, img, Kcv, cv::noArray(), rvec, tvec, false, options.max_iterations,
+                            float(options.reprojection_threshold), options.confidence, inliers, cv::SOLVEPNP_EPNP);
   } catch (const cv::Exception&) {
     return false;
   }
@@ -49,10 +48,10 @@ bool opencv_epnp_ransac(const std::vector<Eigen::Vector2d>& pixels,
 }  // namespace
 
 std::vector<double> reprojection_errors(const std::vector<Eigen::Vector2d>& pixels,
-                                        const std::vector<Eigen::Vector3d>& points,
-                                        const Intrinsics& K, const Pose& T_cam_world) {
-  TL_CHECK(pixels.size() == points.size(), "reprojection_errors: " << pixels.size()
-                                               << " pixels for " << points.size() << " points");
+                                        const std::vector<Eigen::Vector3d>& points, const Intrinsics& K,
+                                        const Pose& T_cam_world) {
+  TL_CHECK(pixels.size() == points.size(),
+           "reprojection_errors: " << pixels.size() << " pixels for " << points.size() << " points");
   std::vector<double> e(points.size());
   for (std::size_t i = 0; i < points.size(); ++i) {
     const Eigen::Vector3d x = T_cam_world * points[i];
@@ -60,14 +59,12 @@ std::vector<double> reprojection_errors(const std::vector<Eigen::Vector2d>& pixe
       e[i] = std::numeric_limits<double>::infinity();
       continue;
     }
-    e[i] = std::hypot(K.fx * x.x() / x.z() + K.cx - pixels[i].x(),
-                      K.fy * x.y() / x.z() + K.cy - pixels[i].y());
+    e[i] = std::hypot(K.fx * x.x() / x.z() + K.cx - pixels[i].x(), K.fy * x.y() / x.z() + K.cy - pixels[i].y());
   }
   return e;
 }
 
-ReprojectionStats reprojection_stats(const std::vector<double>& errors,
-                                     const std::vector<std::uint32_t>& subset) {
+ReprojectionStats reprojection_stats(const std::vector<double>& errors, const std::vector<std::uint32_t>& subset) {
   ReprojectionStats s;
   if (subset.empty()) return s;
   std::vector<double> v;
@@ -81,8 +78,7 @@ ReprojectionStats reprojection_stats(const std::vector<double>& errors,
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
   s.median = v[v.size() / 2];
   if (v.size() % 2 == 0) {
-    s.median = 0.5 * (s.median + *std::max_element(v.begin(), v.begin() +
-                                                                  static_cast<std::ptrdiff_t>(v.size() / 2)));
+    s.median = 0.5 * (s.median + *std::max_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2)));
   }
   s.mean = sum / double(v.size());
   s.rms = std::sqrt(sum2 / double(v.size()));
@@ -90,13 +86,16 @@ ReprojectionStats reprojection_stats(const std::vector<double>& errors,
   return s;
 }
 
-PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels,
-                           const std::vector<Eigen::Vector3d>& points, const Intrinsics& K,
-                           const PnpOptions& options) {
+PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels, const std::vector<Eigen::Vector3d>& points,
+                           const Intrinsics& K, const PnpOptions& options, std::span<const float> quality) {
   const auto t0 = std::chrono::steady_clock::now();
   detail::check_matches(pixels, points, K, "estimate_pose");
-  TL_CHECK(options.reprojection_threshold > 0 && options.max_iterations > 0 &&
-               options.confidence > 0 && options.confidence < 1,
+  TL_CHECK(quality.empty() || quality.size() == pixels.size(),
+           "estimate_pose: " << quality.size() << " match qualities for " << pixels.size() << " matches");
+  TL_CHECK(std::all_of(quality.begin(), quality.end(), [](float q) { return std::isfinite(q); }),
+           "estimate_pose: a match quality is not finite");
+  TL_CHECK(options.reprojection_threshold > 0 && options.max_iterations > 0 && options.confidence > 0 &&
+               options.confidence < 1,
            "estimate_pose: threshold and iterations must be positive and confidence in (0, 1)");
   PoseEstimate out;
   out.K = K;
@@ -108,10 +107,8 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels,
     return out;
   };
   if (pixels.size() < 4)
-    return finish(PoseStatus::too_few_matches,
-                  std::to_string(pixels.size()) + " matches; a pose needs at least 4");
-  if (auto why = detail::degeneracy(points, nullptr); !why.empty())
-    return finish(PoseStatus::degenerate, why);
+    return finish(PoseStatus::too_few_matches, std::to_string(pixels.size()) + " matches; a pose needs at least 4");
+  if (auto why = detail::degeneracy(points, nullptr); !why.empty()) return finish(PoseStatus::degenerate, why);
 
   detail::AbsolutePoseEstimator estimator(pixels, points, K, options.reprojection_threshold);
   Pose pose;
@@ -120,6 +117,15 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels,
     ro.max_iterations = options.max_iterations;
     ro.confidence = options.confidence;
     ro.seed = options.seed;
+    std::vector<std::uint32_t> order;
+    if (!quality.empty()) {
+      order.resize(quality.size());
+      std::iota(order.begin(), order.end(), 0u);
+      // Stable: equal qualities keep the match order, so the result is reproducible.
+      std::stable_sort(order.begin(), order.end(),
+                       [&](std::uint32_t a, std::uint32_t b) { return quality[a] > quality[b]; });
+      ro.prosac_order = order;
+    }
     const auto r = ransac(estimator, ro);
     out.ransac_iterations = r.iterations;
     if (!r.found) return finish(PoseStatus::no_consensus, "RANSAC found no pose");
@@ -138,8 +144,7 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels,
   out.inliers = inliers;
   out.reprojection = reprojection_stats(reprojection_errors(pixels, points, K, pose), inliers);
   if (inliers.size() < std::size_t(std::max(options.min_inliers, 4)))
-    return finish(PoseStatus::no_consensus, std::to_string(inliers.size()) +
-                                                " inliers, fewer than the minimum " +
+    return finish(PoseStatus::no_consensus, std::to_string(inliers.size()) + " inliers, fewer than the minimum " +
                                                 std::to_string(options.min_inliers));
   if (auto why = detail::degeneracy(points, &inliers); !why.empty())
     return finish(PoseStatus::degenerate, "inliers: " + why);

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <limits>
 #include <random>
 
@@ -187,6 +188,62 @@ TEST(Pnp, MultiTileFallsBackToEveryMatchWhenNoTileYieldsAPose) {
   EXPECT_EQ(f.overall_matches.size(), junk.points.size());
   EXPECT_FALSE(f.overall.ok());
   EXPECT_FALSE(f.overall.reason.empty());
+}
+
+TEST(Pnp, MultiTileFinalSolveTakesOnlyTheTilesThatAgree) {
+  // Tiles 0 and 1 see the true camera; tile 2 is consistent with another pose (a repeated
+  // structure elsewhere in the map): its inliers must stay out of the final solve.
+  const auto p = make_synthetic_pnp_problem({.matches = 600, .outlier_ratio = 0.3, .pixel_noise = 0.5}, 31);
+  const auto other = make_synthetic_pnp_problem({.matches = 150, .outlier_ratio = 0.0, .pixel_noise = 0.5, .K = p.K}, 32);
+  std::vector<TileMatches> tiles(3);
+  for (std::size_t i = 0; i < p.points.size(); ++i) {
+    tiles[i % 2].pixels.push_back(p.pixels[i]);
+    tiles[i % 2].points.push_back(p.points[i]);
+  }
+  tiles[2].pixels = other.pixels;
+  tiles[2].points = other.points;
+  const PnpOptions o{.reprojection_threshold = 4.0, .seed = 3};
+  const auto agreeing = estimate_pose_multi_tile(tiles, p.K, o, FinalSolve::agreeing_tiles);
+  const auto all = estimate_pose_multi_tile(tiles, p.K, o, FinalSolve::all_tiles);
+  ASSERT_TRUE(agreeing.per_tile[2].ok());
+  EXPECT_LT(pose_errors(other.T_cam_world, agreeing.per_tile[2].T_cam_world).rte_m, 0.1);  // its own pose
+  for (const auto& m : agreeing.overall_matches) EXPECT_LT(m.tile, 2u);
+  EXPECT_TRUE(std::any_of(all.overall_matches.begin(), all.overall_matches.end(), [](const MatchRef& m) { return m.tile == 2; }));
+  for (const auto* r : {&agreeing, &all}) {
+    ASSERT_TRUE(r->overall.ok());
+    const PoseErrors err = pose_errors(p.T_cam_world, r->overall.T_cam_world);
+    EXPECT_LT(err.rre_euler_deg, 0.3);
+    EXPECT_LT(err.rte_m, 0.05);
+  }
+}
+
+TEST(Pnp, MatchQualityOrdersTheSamplesAndFindsThePoseOnASmallBudget) {
+  // 95 % outliers and 500 iterations: a uniform sample is all-inlier with probability 1.25e-4,
+  // so uniform sampling mostly misses the pose. The true matches carry higher (noisy)
+  // qualities, as the network's confidences do, and PROSAC tries them first.
+  int uniform_found = 0;
+  std::vector<float> quality;
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const auto p = make_synthetic_pnp_problem({.matches = 1000, .outlier_ratio = 0.95, .pixel_noise = 1.0}, 40 + seed);
+    std::mt19937_64 rng(seed);
+    std::normal_distribution<float> noise(0, 0.3f);
+    quality.clear();
+    for (auto in : p.is_inlier) quality.push_back((in ? 1.f : 0.f) + noise(rng));
+    const PnpOptions o{.reprojection_threshold = 4.0, .max_iterations = 500, .seed = seed};
+    const PoseEstimate uniform = estimate_pose(p.pixels, p.points, p.K, o);
+    const PoseEstimate prosac = estimate_pose(p.pixels, p.points, p.K, o, quality);
+    uniform_found += uniform.ok() && pose_errors(p.T_cam_world, uniform.T_cam_world).rte_m < 0.5;
+    ASSERT_TRUE(prosac.ok()) << "seed " << seed << ": " << prosac.reason;
+    EXPECT_LT(pose_errors(p.T_cam_world, prosac.T_cam_world).rre_euler_deg, 0.5) << "seed " << seed;
+    EXPECT_LT(pose_errors(p.T_cam_world, prosac.T_cam_world).rte_m, 0.1) << "seed " << seed;
+  }
+  EXPECT_LE(uniform_found, 2);
+  const auto p = make_synthetic_pnp_problem({.matches = 1000, .outlier_ratio = 0.95, .pixel_noise = 1.0}, 45);
+  const PnpOptions o{.reprojection_threshold = 4.0, .max_iterations = 500};
+  quality.pop_back();
+  EXPECT_THROW(estimate_pose(p.pixels, p.points, p.K, o, quality), Error);
+  quality.push_back(std::numeric_limits<float>::quiet_NaN());
+  EXPECT_THROW(estimate_pose(p.pixels, p.points, p.K, o, quality), Error);
 }
 
 TEST(Pnp, PlanarGroundSeenByATrafficCamera) {

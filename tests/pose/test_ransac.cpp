@@ -7,6 +7,8 @@
 #include <Eigen/LU>
 #include <cmath>
 #include <random>
+#include <span>
+#include <stdexcept>
 
 namespace trafficloc {
 namespace {
@@ -85,6 +87,75 @@ TEST(Ransac, GenericLoopFitsALineWithSeventyPercentOutliers) {
   const auto again = ransac(est, {.max_iterations = 5000, .confidence = 0.999, .seed = 1});
   EXPECT_EQ(again.model, r.model);
   EXPECT_EQ(again.iterations, r.iterations);
+}
+
+TEST(Ransac, ProsacDrawsFromTheBestFirstAndReachesAll) {
+  // 200 data ordered by quality (reversed indices, so order != identity).
+  std::vector<std::uint32_t> order(200);
+  for (std::uint32_t i = 0; i < 200; ++i) order[i] = 199 - i;
+  ProsacSampler sampler(order, 3, 2000, 7);
+  std::vector<int> rank_of(200);
+  for (int r = 0; r < 200; ++r) rank_of[order[r]] = r;
+  int worst_rank_first_50 = 0;
+  std::vector<bool> seen(200, false);
+  for (int t = 0; t < 4000; ++t) {
+    std::uint32_t sample[3];
+    sampler.draw(sample);
+    ASSERT_NE(sample[0], sample[1]);
+    ASSERT_NE(sample[0], sample[2]);
+    ASSERT_NE(sample[1], sample[2]);
+    for (auto c : sample) {
+      ASSERT_LT(c, 200u);
+      seen[c] = true;
+      if (t < 50) worst_rank_first_50 = std::max(worst_rank_first_50, rank_of[c]);
+    }
+  }
+  EXPECT_LT(worst_rank_first_50, 60);                       // early samples come from the top (uniform: ~195 of 200)
+  for (int i = 0; i < 200; ++i) EXPECT_TRUE(seen[i]) << i;  // by the horizon, all are drawn
+}
+
+TEST(Ransac, ProsacNeedsFarFewerIterationsWhenTheOrderIsInformative) {
+  // 3 % inliers overall, but they rank among the first of the order: uniform sampling needs
+  // thousands of samples, PROSAC a few.
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-10, 10);
+  std::normal_distribution<double> g(0, 0.05);
+  std::vector<Eigen::Vector2d> pts;
+  std::vector<std::uint32_t> good, bad;
+  for (std::uint32_t i = 0; i < 1000; ++i) {
+    const double x = u(rng);
+    const bool inlier = i % 33 == 0;
+    pts.push_back(inlier ? Eigen::Vector2d(x, 0.7 * x - 2 + g(rng)) : Eigen::Vector2d(x, u(rng)));
+    (inlier ? good : bad).push_back(i);
+  }
+  std::vector<std::uint32_t> order;
+  // An imperfect ranking: the inliers mixed with as many outliers at the top.
+  for (std::size_t k = 0; k < good.size(); ++k) {
+    order.push_back(good[k]);
+    order.push_back(bad[k]);
+  }
+  for (std::size_t k = good.size(); k < bad.size(); ++k) order.push_back(bad[k]);
+  LineEstimator est{pts, 0.2};
+  const auto uniform = ransac(est, {.max_iterations = 20000, .confidence = 0.999, .seed = 3});
+  const auto prosac = ransac(est, {.max_iterations = 20000, .confidence = 0.999, .seed = 3, .prosac_order = order});
+  ASSERT_TRUE(prosac.found);
+  EXPECT_NEAR(prosac.model[0], 0.7, 0.02);
+  EXPECT_NEAR(prosac.model[1], -2.0, 0.05);
+  EXPECT_GE(prosac.inliers, good.size());
+  // Both stop on the same rule once the model is found; PROSAC finds it much sooner, which
+  // shows as the first iteration with the final support.
+  auto first_hit = [&](bool use_prosac) {
+    for (int cap = 1; cap <= 20000; cap *= 2) {
+      RansacOptions o{.max_iterations = cap, .confidence = 0.999, .seed = 3};
+      if (use_prosac) o.prosac_order = order;
+      const auto r = ransac(est, o);
+      if (r.found && r.inliers >= good.size()) return cap;
+    }
+    return 1 << 30;
+  };
+  EXPECT_LE(first_hit(true) * 8, first_hit(false));
+  EXPECT_THROW(ransac(est, {.prosac_order = std::span<const std::uint32_t>(order).first(10)}), std::invalid_argument);
+  (void)uniform;
 }
 
 }  // namespace

@@ -48,6 +48,10 @@ struct LocalizeOptions {
   bool mutual_check = true;
   // Inlier threshold in pixels of the input image; <= 0: 1 % of the image width (at least 3).
   double reprojection_threshold = 0;
+  // PnP sampling ordered by the match confidences (PROSAC) instead of uniform.
+  bool prosac = false;
+  // The final solve on the inliers of the tiles that agree with the best one, or of all tiles.
+  FinalSolve final_solve = FinalSolve::all_tiles;
   std::uint64_t seed = 1;
 };
 

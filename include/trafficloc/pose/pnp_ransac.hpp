@@ -15,6 +15,7 @@
 // if it keeps a few fewer inliers than the round before.
 #include <Eigen/Core>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "trafficloc/geometry/camera.hpp"
@@ -38,10 +39,12 @@ struct PnpOptions {
 
 // pixels[i] (u, v) in K's image matches points[i] in the world. Throws trafficloc::Error for
 // mismatched sizes, non-finite values or invalid K; returns a failed status (with a reason) for
-// too few matches, degenerate geometry or no consensus.
+// too few matches, degenerate geometry or no consensus. `quality` (optional, one per match,
+// higher = more trusted, e.g. the network's match confidence) makes the LO-RANSAC sample
+// PROSAC-style, the most trusted matches first.
 PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels,
                            const std::vector<Eigen::Vector3d>& points, const Intrinsics& K,
-                           const PnpOptions& options = {});
+                           const PnpOptions& options = {}, std::span<const float> quality = {});
 
 // Reprojection errors (pixels) of every match under a pose; infinity for points behind the
 // camera.
