@@ -1,4 +1,4 @@
 trafficloc_add_module(cpu
-  SOURCES cpu_backend.cpp gemm_cpu.cpp
+  SOURCES cpu_backend.cpp gemm_cpu.cpp parallel_for.cpp
   PUBLIC_LIBS trafficloc::core
-  PRIVATE_LIBS Eigen3::Eigen OpenMP::OpenMP_CXX)
+  PRIVATE_LIBS Eigen3::Eigen Threads::Threads)

@@ -1,13 +1,12 @@
 #include "trafficloc/cpu/cpu_backend.hpp"
 
-#include <omp.h>
-
 #include <Eigen/Core>
 #include <cstdlib>
 #include <cstring>
 #include <new>
 
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/cpu/parallel_for.hpp"
 
 namespace trafficloc::cpu {
 
@@ -34,7 +33,7 @@ class HostBuffer final : public Buffer {
 
 }  // namespace
 
-CpuBackend::CpuBackend(int threads) : threads_(threads > 0 ? threads : omp_get_max_threads()) {}
+CpuBackend::CpuBackend(int threads) : threads_(threads > 0 ? threads : default_cpu_threads()) {}
 
 std::string CpuBackend::name() const { return "cpu (eigen, " + std::to_string(threads_) + " threads)"; }
 

@@ -27,7 +27,7 @@ trafficloc_add_module(tensor
     vulkan/image.cpp
     vulkan/index.cpp
   PUBLIC_LIBS trafficloc::core
-  PRIVATE_LIBS trafficloc::cpu trafficloc::vk Eigen3::Eigen OpenMP::OpenMP_CXX)
+  PRIVATE_LIBS trafficloc::cpu trafficloc::vk Eigen3::Eigen)
 
 # Push-constant block sizes of the shaders, from glslang's reflection; vulkan/dispatch.hpp
 # checks every struct it records against them at compile time.

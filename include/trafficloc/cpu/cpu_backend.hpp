@@ -1,5 +1,5 @@
 #pragma once
-// The CPU backend: trafficloc::Backend with Eigen (multi-threaded through OpenMP). It is the
+// The CPU backend: trafficloc::Backend with Eigen (threads from cpu/parallel_for.hpp). It is the
 // reference every shader is tested against and the fast path where no GPU is present.
 #include "trafficloc/core/backend.hpp"
 
@@ -7,7 +7,7 @@ namespace trafficloc::cpu {
 
 class CpuBackend final : public Backend {
  public:
-  // threads = 0: all hardware threads (or OMP_NUM_THREADS).
+  // threads = 0: TRAFFICLOC_THREADS, or all cores this process may run on.
   explicit CpuBackend(int threads = 0);
 
   BackendKind kind() const override { return BackendKind::CPU; }

@@ -1,5 +1,5 @@
 #pragma once
-// The CPU implementation of the kernels: templated C++ (fp32 and fp64), OpenMP over rows.
+// The CPU implementation of the kernels: templated C++ (fp32 and fp64), parallel_for over rows.
 #include "../kernels.hpp"
 
 namespace trafficloc::tensor::cpu {

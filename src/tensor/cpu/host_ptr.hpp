@@ -1,9 +1,14 @@
 #pragma once
 // Typed host pointers into CPU tensors and a dtype switch for the templated CPU kernels.
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/cpu/parallel_for.hpp"
 #include "trafficloc/tensor/tensor.hpp"
 
 namespace trafficloc::tensor::cpu {
+
+using trafficloc::cpu::grain_for;
+using trafficloc::cpu::parallel_for;
+using trafficloc::cpu::parallel_for_each;
 
 template <class T>
 T* ptr(const Tensor& t) {
