@@ -1,6 +1,5 @@
 // `trafficloc bench gemm`: fp32 GEMM on the chosen Vulkan device and on the CPU backend, side
 // by side with a plain Eigen product of the same shape measured in the same run.
-#include <omp.h>
 
 #include <Eigen/Core>
 #include <cmath>
@@ -29,16 +28,9 @@ using RowMat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMa
 
 std::vector<Shape> parse_shapes(const std::string& s) {
   std::vector<Shape> shapes;
-  size_t pos = 0;
-  while (pos < s.size()) {
-    size_t end = s.find(',', pos);
-    if (end == std::string::npos) end = s.size();
-    const std::string item = s.substr(pos, end - pos);
-    Shape sh{};
-    if (std::sscanf(item.c_str(), "%ldx%ldx%ld", &sh.M, &sh.N, &sh.K) != 3 || sh.M <= 0 || sh.N <= 0 || sh.K <= 0)
-      throw UsageError("bad shape '" + item + "': expected MxNxK, e.g. 1024x1024x1024");
-    shapes.push_back(sh);
-    pos = end + 1;
+  for (const std::string& item : list_value(s, "shapes")) {
+    const auto d = dims_value(item, "shapes", 3, 1, 1 << 16, "MxNxK shapes, e.g. 1024x1024x1024");
+    shapes.push_back({d[0], d[1], d[2]});
   }
   return shapes;
 }
@@ -108,18 +100,16 @@ int run_bench_gemm(const Args& args) {
       {{"device", "Vulkan device index or name substring (default: TRAFFICLOC_DEVICE or the best one)"},
        {"shapes", "comma-separated MxNxK list", true,
         "576x512x256,1024x1024x1024,20480x64x64,2048x256x1024,576x256x64"},
-       {"runs", "timed runs per shape and backend", true, "7"},
-       {"variant", "Vulkan GEMM variant: auto, texel or storage", true, "auto"},
-       {"threads", "CPU threads (0 = all)", true, "0"},
-       {"json", "print JSON instead of a table", false},
+       integer_option("runs", "timed runs per shape and backend", "7", 1),
+       choice_option("variant", "Vulkan GEMM variant: auto, texel or storage", "auto", {"auto", "texel", "storage"}),
+       threads_option("CPU threads (0 = all)"),
+       flag_option("json", "print JSON instead of a table"),
        {"profile", "write a Chrome trace of the Vulkan dispatches to this file and print the per-kernel table"}});
   if (!parser.parse(args)) return 0;
   const auto shapes = parse_shapes(parser.get("shapes"));
   const int runs = parser.get_int("runs");
-  if (runs < 1) throw UsageError("--runs must be >= 1");
   const std::string variant = parser.get("variant");
-  if (variant != "auto" && variant != "texel" && variant != "storage")
-    throw UsageError("--variant must be auto, texel or storage");
+  check_output_file(parser.get("profile"), "profile", true);
   const bool json = parser.has("json");
 
   vk::ContextOptions vo;
@@ -183,7 +173,9 @@ int run_bench_gemm(const Args& args) {
     std::cout << "\nvk/cpu = CPU time / Vulkan time (above 1: Vulkan faster); cpu/eig = plain Eigen time / CPU "
                  "backend time (target >= 0.9)\n";
   if (auto path = parser.value("profile")) {
-    all_events.write_chrome_trace(*path);
+    StagedOutputs outputs;
+    all_events.write_chrome_trace(outputs.staged(*path));
+    outputs.commit();
     (json ? std::cerr : std::cout) << "\n" << all_events.format_table() << "trace written to " << *path << "\n";
   }
   return 0;

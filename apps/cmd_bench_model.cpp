@@ -121,31 +121,21 @@ int run_bench_model(const Args& args) {
               {{"presets", "comma-separated model presets", true, "edge"},
                {"backends", "comma-separated backends (cpu, vulkan)", true, "cpu,vulkan"},
                {"device", "Vulkan device index or name substring", true, ""},
-               {"threads", "CPU backend threads (0: all cores)", true, "0"},
-               {"runs", "timed runs (median reported)", true, "3"},
-               {"json", "print JSON instead of a table", false, ""}});
+               threads_option(),
+               integer_option("runs", "timed runs (median reported)", "3", 1),
+               flag_option("json", "print JSON instead of a table")});
   if (!p.parse(args)) return 0;
-  if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
   const int runs = p.get_int("runs");
-  if (runs < 1) throw UsageError("--runs must be positive");
-  auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    std::size_t pos = 0;
-    while (pos <= s.size()) {
-      const std::size_t end = std::min(s.find(',', pos), s.size());
-      if (end > pos) out.push_back(s.substr(pos, end - pos));
-      pos = end + 1;
-    }
-    return out;
-  };
+  const auto backends = choice_list_value(p.get("backends"), "backends", {"cpu", "vulkan"});
+  const auto presets = choice_list_value(p.get("presets"), "presets", {"edge", "paper"});
   nlohmann::json out = nlohmann::json::array();
   if (!p.has("json"))
     std::cout << "| preset | backend | image encoder ms | tile (points + fusion + heads) ms | fine ms | forward ms "
                  "| train step ms | samples/s | GEMM 512^3 GFLOP/s |\n|---|---|---|---|---|---|---|---|---|\n";
-  for (const std::string& backend_name : split(p.get("backends"))) {
+  for (const std::string& backend_name : backends) {
     auto be = make_backend(backend_name, p.get("device"), p.get_int("threads"));
     const double gf = gemm_gflops(*be);
-    for (const std::string& preset : split(p.get("presets"))) {
+    for (const std::string& preset : presets) {
       const model::ModelConfig c = model::model_preset(preset);
       const Timing t = time_model(*be, c, runs);
       const double fwd = t.image_ms + t.tile_ms + t.fine_ms;

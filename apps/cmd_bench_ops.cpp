@@ -1,6 +1,7 @@
 // `trafficloc bench ops`: the network's heavy ops on the Vulkan device and on the CPU backend,
 // side by side in one run: fused attention (forward, backward), one fusion block (forward,
-// forward + backward), conv2d, depthwise conv2d, and cosine similarity + window soft-argmax.
+// forward + backward), conv2d and depthwise conv2d (forward, backward), and cosine similarity +
+// window soft-argmax; with --load, again beside a busy process.
 #include <cmath>
 #include <functional>
 #include <iostream>
@@ -9,6 +10,7 @@
 
 #include "args.hpp"
 #include "bench_util.hpp"
+#include "busy_neighbour.hpp"
 #include "command.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
 #include "trafficloc/nn/layers.hpp"
@@ -57,7 +59,8 @@ std::vector<Workload> workloads() {
   std::vector<Workload> w;
   const double att = attention_flops(kQ, kK, kHeads * kHeadDim);
   w.push_back({"attention_fwd", "fused attention, 4 heads, 576 q, 512 k, d 64", att, 0, [](Backend& be) {
-                 auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1), k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2),
+                 auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1),
+                      k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2),
                       v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3);
                  return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
@@ -66,27 +69,29 @@ std::vector<Workload> workloads() {
                }});
   w.push_back({"attention_unfused", "baseline: batched QK^T GEMM + softmax + PV GEMM, heads (4, L, 64)", att, 0,
                [](Backend& be) {
-                 auto q = random_tensor(be, {kHeads, kQ, kHeadDim}, 1), k = random_tensor(be, {kHeads, kK, kHeadDim}, 2),
+                 auto q = random_tensor(be, {kHeads, kQ, kHeadDim}, 1),
+                      k = random_tensor(be, {kHeads, kK, kHeadDim}, 2),
                       v = random_tensor(be, {kHeads, kK, kHeadDim}, 3);
                  return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
                    return matmul(softmax(scale(matmul(q, k, false, true), 0.125f)), v);
                  });
                }});
-  w.push_back({"attention_bwd", "its backward (recomputes P; flops counted as 5 products)", 1.25 * att, 0, [](Backend& be) {
-                 auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1, true),
-                      k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2, true),
-                      v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3, true);
-                 auto g = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 4);
-                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>& mark) {
-                   for (Tensor t : {q, k, v}) t.zero_grad();  // time the backward, not accumulation
-                   Tensor o = attention(q, k, v, kHeads).out;
-                   o.backend().finish();
-                   mark();
-                   backward(o, g);
-                   return q.grad();
-                 });
-               }});
+  w.push_back(
+      {"attention_bwd", "its backward (recomputes P; flops counted as 5 products)", 1.25 * att, 0, [](Backend& be) {
+         auto q = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 1, true),
+              k = random_tensor(be, {1, kK, kHeads * kHeadDim}, 2, true),
+              v = random_tensor(be, {1, kK, kHeads * kHeadDim}, 3, true);
+         auto g = random_tensor(be, {1, kQ, kHeads * kHeadDim}, 4);
+         return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>& mark) {
+           for (Tensor t : {q, k, v}) t.zero_grad();  // time the backward, not accumulation
+           Tensor o = attention(q, k, v, kHeads).out;
+           o.backend().finish();
+           mark();
+           backward(o, g);
+           return q.grad();
+         });
+       }});
   const int64_t hidden = 2 * kDim;
   const double block = layer_flops(kQ, kK, kDim, hidden) + layer_flops(kK, kQ, kDim, hidden);
   auto fusion = [hidden](bool train) {
@@ -109,23 +114,55 @@ std::vector<Workload> workloads() {
       });
     };
   };
-  w.push_back({"fusion_fwd", "fusion block fwd (self+cross both ways, C 256, 576 + 512 tokens)", block, 0, fusion(false)});
+  w.push_back(
+      {"fusion_fwd", "fusion block fwd (self+cross both ways, C 256, 576 + 512 tokens)", block, 0, fusion(false)});
   w.push_back({"fusion_fwd_bwd", "fusion block fwd + bwd", 3 * block, 0, fusion(true)});
   const int64_t H = 144, W = 256;
-  w.push_back({"conv2d_3x3", "conv2d 3x3 64->64 at 144x256 (im2col + GEMM; Vulkan GPUs: implicit GEMM)", 2.0 * 64 * 64 * 9 * H * W, 0, [](Backend& be) {
-                 auto x = random_tensor(be, {1, 64, H, W}, 7), wt = random_tensor(be, {64, 64, 3, 3}, 8), b = random_tensor(be, {64}, 9);
+  w.push_back({"conv2d_3x3", "conv2d 3x3 64->64 at 144x256 (im2col + GEMM; Vulkan GPUs: implicit GEMM)",
+               2.0 * 64 * 64 * 9 * H * W, 0, [](Backend& be) {
+                 auto x = random_tensor(be, {1, 64, H, W}, 7), wt = random_tensor(be, {64, 64, 3, 3}, 8),
+                      b = random_tensor(be, {64}, 9);
                  return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
                    return conv2d(x, wt, b, 1, 1);
                  });
                }});
   w.push_back({"depthwise_3x3", "depthwise 3x3 at 144x256x96", 0, 2.0 * 96 * H * W * 4, [](Backend& be) {
-                 auto x = random_tensor(be, {1, 96, H, W}, 10), wt = random_tensor(be, {96, 1, 3, 3}, 11), b = random_tensor(be, {96}, 12);
+                 auto x = random_tensor(be, {1, 96, H, W}, 10), wt = random_tensor(be, {96, 1, 3, 3}, 11),
+                      b = random_tensor(be, {96}, 12);
                  return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
                    NoGradGuard ng;
                    return depthwise_conv2d(x, wt, b, 1, 1);
                  });
                }});
+  w.push_back({"conv2d_3x3_bwd", "its backward (input and weight gradients)", 2 * 2.0 * 64 * 64 * 9 * H * W, 0,
+               [](Backend& be) {
+                 auto x = random_tensor(be, {1, 64, H, W}, 7, true), wt = random_tensor(be, {64, 64, 3, 3}, 8, true),
+                      b = random_tensor(be, {64}, 9, true);
+                 auto g = random_tensor(be, {1, 64, H, W}, 15);
+                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>& mark) {
+                   for (Tensor t : {x, wt, b}) t.zero_grad();
+                   Tensor y = conv2d(x, wt, b, 1, 1);
+                   y.backend().finish();
+                   mark();
+                   backward(y, g);
+                   return wt.grad();
+                 });
+               }});
+  w.push_back(
+      {"depthwise_3x3_bwd", "its backward (input and weight gradients)", 0, 2 * 2.0 * 96 * H * W * 4, [](Backend& be) {
+         auto x = random_tensor(be, {1, 96, H, W}, 10, true), wt = random_tensor(be, {96, 1, 3, 3}, 11, true),
+              b = random_tensor(be, {96}, 12, true);
+         auto g = random_tensor(be, {1, 96, H, W}, 16);
+         return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>& mark) {
+           for (Tensor t : {x, wt, b}) t.zero_grad();
+           Tensor y = depthwise_conv2d(x, wt, b, 1, 1);
+           y.backend().finish();
+           mark();
+           backward(y, g);
+           return x.grad();
+         });
+       }});
   w.push_back({"cosine_window_argmax", "cosine sim 512 x (18x32x256) + window soft-argmax r=2",
                2.0 * 512 * 18 * 32 * 256, 0, [](Backend& be) {
                  auto v = random_tensor(be, {512, 256}, 13), f = random_tensor(be, {256, 18, 32}, 14);
@@ -181,31 +218,29 @@ int run_bench_ops(const Args& args) {
       "the GPU timestamps of its dispatches (wall time next to it). GFLOP/s for compute-bound\n"
       "ops, GB/s (input + output bytes) for memory-bound ones.",
       {{"device", "Vulkan device index or name substring (default: TRAFFICLOC_DEVICE or the best one)", true, ""},
-       {"runs", "timed runs per op and backend", true, "5"},
-       {"threads", "CPU threads (0 = all)", true, "0"},
+       integer_option("runs", "timed runs per op and backend", "5", 1),
+       threads_option("CPU threads (0 = all)"),
        {"only", "comma-separated op names to run (default: all)", true, ""},
-       {"json", "print JSON instead of a table", false, ""},
-       {"profile", "write a Chrome trace of the Vulkan dispatches to this file and print the per-kernel table", true, ""}});
+       flag_option("json", "print JSON instead of a table"),
+       flag_option("load", "time every op twice: quiet, then with a busy process spinning on one core"),
+       {"profile", "write a Chrome trace of the Vulkan dispatches to this file and print the per-kernel table", true,
+        ""}});
   if (!parser.parse(args)) return 0;
   const int runs = parser.get_int("runs");
-  if (runs < 1) throw UsageError("--runs must be >= 1");
+  check_output_file(parser.get("profile"), "profile", true);
   const bool json = parser.has("json");
+  const bool load = parser.has("load");
   std::vector<Workload> all = workloads();
   if (auto only = parser.value("only")) {
     std::vector<Workload> keep;
-    std::size_t pos = 0;
-    while (pos <= only->size()) {
-      std::size_t end = only->find(',', pos);
-      if (end == std::string::npos) end = only->size();
-      const std::string name = only->substr(pos, end - pos);
+    for (const std::string& name : list_value(*only, "only")) {
       auto it = std::find_if(all.begin(), all.end(), [&](const Workload& w) { return w.name == name; });
       if (it == all.end()) {
         std::string names;
         for (const auto& w : all) names += " " + w.name;
-        throw UsageError("unknown op '" + name + "'; known:" + names);
+        throw UsageError("--only: unknown op '" + name + "'; known:" + names);
       }
       keep.push_back(*it);
-      pos = end + 1;
     }
     all = keep;
   }
@@ -217,43 +252,92 @@ int run_bench_ops(const Args& args) {
   cpu::CpuBackend cpub(parser.get_int("threads"));
   vk::Profiler all_events;
 
-  nlohmann::json out = nlohmann::json::array();
-  if (!json)
-    std::cout << "vulkan: " << vkb.context().device().name << "\ncpu:    " << cpub.name() << "\n\n"
-              << format("%-22s %10s %10s %10s %10s %10s %8s %8s  %s\n", "op", "vk ms", "vk wall", "vk rate", "cpu ms",
-                        "cpu rate", "vk/cpu", "rel diff", "what");
-  for (const Workload& w : all) {
+  struct Row {
+    Timing cpu, vk;
+    double rel = 0;  // max |vk - cpu| / max |cpu| of the result
+  };
+  auto measure = [&](const Workload& w) {
+    Row r;
     // CPU first: the Vulkan driver may compile and cache shaders on background threads after
     // a kernel's first use, which would disturb CPU timings taken right after it.
-    const Timing tc = time_workload(cpub, w, runs, nullptr);
-    const Timing tv = time_workload(vkb, w, runs, &vkb.context());
+    r.cpu = time_workload(cpub, w, runs, nullptr);
+    r.vk = time_workload(vkb, w, runs, &vkb.context());
     for (const auto& e : vkb.context().profiler().events()) all_events.add(e);
-    double err = 0, mag = 0;  // the backends agree?
-    for (std::size_t i = 0; i < tc.result.size() && i < tv.result.size(); ++i) {
-      err = std::max(err, double(std::abs(tv.result[i] - tc.result[i])));
-      mag = std::max(mag, double(std::abs(tc.result[i])));
+    double err = 0, mag = 0;
+    for (std::size_t i = 0; i < r.cpu.result.size() && i < r.vk.result.size(); ++i) {
+      err = std::max(err, double(std::abs(r.vk.result[i] - r.cpu.result[i])));
+      mag = std::max(mag, double(std::abs(r.cpu.result[i])));
     }
-    const double rel = mag > 0 ? err / mag : err;
+    r.rel = mag > 0 ? err / mag : err;
+    return r;
+  };
+  std::vector<Row> quiet, loaded;
+  for (const Workload& w : all) quiet.push_back(measure(w));
+  if (load) {
+    BusyNeighbour neighbour;  // one process spinning on one core, for the second pass only
+    for (const Workload& w : all) loaded.push_back(measure(w));
+  }
+
+  nlohmann::json out = nlohmann::json::array();
+  if (!json) {
+    std::cout << "vulkan: " << vkb.context().device().name << "\ncpu:    " << cpub.name() << "\n";
+    if (load)
+      std::cout << "loaded: the same ops again with one busy process spinning beside them\n\n"
+                << format("%-22s %10s %10s %7s %10s %10s %7s %9s  %s\n", "op", "cpu quiet", "cpu loaded", "x",
+                          "vk quiet", "vk loaded", "x", "vk/cpu L", "what");
+    else
+      std::cout << "\n"
+                << format("%-22s %10s %10s %10s %10s %10s %8s %8s  %s\n", "op", "vk ms", "vk wall", "vk rate", "cpu ms",
+                          "cpu rate", "vk/cpu", "rel diff", "what");
+  }
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Workload& w = all[i];
+    const Row& q = quiet[i];
     const bool compute = w.flops > 0;
     const double amount = compute ? w.flops * 1e-6 : w.bytes * 1e-6;  // per ms -> G/s
     const char* unit = compute ? "GFLOP/s" : "GB/s";
     if (json) {
-      out.push_back({{"op", w.name}, {"what", w.what}, {"backend", "vulkan"}, {"device", vkb.context().device().name},
-                     {"ms", tv.ms}, {"ms_wall", tv.ms_wall}, {"rate", amount / tv.ms}, {"unit", unit},
-                     {"max_rel_diff_vs_cpu", rel}});
-      out.push_back({{"op", w.name}, {"what", w.what}, {"backend", "cpu"}, {"device", cpub.name()},
-                     {"ms", tc.ms}, {"rate", amount / tc.ms}, {"unit", unit}});
+      nlohmann::json v{{"op", w.name},
+                       {"what", w.what},
+                       {"backend", "vulkan"},
+                       {"device", vkb.context().device().name},
+                       {"ms", q.vk.ms},
+                       {"ms_wall", q.vk.ms_wall},
+                       {"rate", amount / q.vk.ms},
+                       {"unit", unit},
+                       {"max_rel_diff_vs_cpu", q.rel}};
+      nlohmann::json c{{"op", w.name},          {"what", w.what}, {"backend", "cpu"},
+                       {"device", cpub.name()}, {"ms", q.cpu.ms}, {"rate", amount / q.cpu.ms},
+                       {"unit", unit}};
+      if (load) {
+        v["ms_loaded"] = loaded[i].vk.ms;
+        c["ms_loaded"] = loaded[i].cpu.ms;
+      }
+      out.push_back(v);
+      out.push_back(c);
+    } else if (load) {
+      const Row& l = loaded[i];
+      std::cout << format("%-22s %10.3f %10.3f %7.2f %10.3f %10.3f %7.2f %9.2f  %s\n", w.name.c_str(), q.cpu.ms,
+                          l.cpu.ms, l.cpu.ms / q.cpu.ms, q.vk.ms, l.vk.ms, l.vk.ms / q.vk.ms, l.cpu.ms / l.vk.ms,
+                          w.what.c_str());
     } else {
-      std::cout << format("%-22s %10.3f %10.3f %10.1f %10.3f %10.1f %8.3f %8.1e  %s (%s)\n", w.name.c_str(), tv.ms,
-                          tv.ms_wall, amount / tv.ms, tc.ms, amount / tc.ms, tc.ms / tv.ms, rel, w.what.c_str(), unit);
+      std::cout << format("%-22s %10.3f %10.3f %10.1f %10.3f %10.1f %8.3f %8.1e  %s (%s)\n", w.name.c_str(), q.vk.ms,
+                          q.vk.ms_wall, amount / q.vk.ms, q.cpu.ms, amount / q.cpu.ms, q.cpu.ms / q.vk.ms, q.rel,
+                          w.what.c_str(), unit);
     }
   }
-  if (json) std::cout << out.dump(2) << "\n";
+  if (json)
+    std::cout << out.dump(2) << "\n";
+  else if (load)
+    std::cout << "\nx = loaded / quiet time; vk/cpu L = CPU time / Vulkan time with the neighbour (above 1: Vulkan\n"
+                 "faster). Milliseconds: medians of --runs runs.\n";
   else
     std::cout << "\nvk/cpu = CPU time / Vulkan time (above 1: Vulkan faster); rel diff = max |vk - cpu| / max |cpu|\n"
                  "of the op's result (the backward rows: a gradient)\n";
   if (auto path = parser.value("profile")) {
-    all_events.write_chrome_trace(*path);
+    StagedOutputs outputs;
+    all_events.write_chrome_trace(outputs.staged(*path));
+    outputs.commit();
     (json ? std::cerr : std::cout) << "\n" << all_events.format_table() << "trace written to " << *path << "\n";
   }
   return 0;

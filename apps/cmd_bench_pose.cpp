@@ -129,14 +129,14 @@ void print_table(const std::vector<MethodRow>& rows) {
 int run_bench_pose(const Args& args) {
   ArgParser parser(
       "trafficloc bench pose [options]",
-      {{"problems", "synthetic problems per outlier ratio", true, "20"},
-       {"focal-problems", "problems per ratio for the unknown-focal solver (0: skip)", true, "5"},
-       {"dense-problems", "dense problems per case (0: skip the dense cases)", true, "3"},
-       {"dense-focal-problems", "dense problems for the unknown-focal solver (0: skip)", true, "1"},
-       {"dense-matches", "correct matches of the dense 50 % outlier case", true, "100000"},
-       {"seed", "seed of the first problem", true, "1"},
-       {"fps-reps", "repetitions of each FPS timing (median reported)", true, "5"},
-       {"json", "print JSON instead of tables", false, ""}});
+      {integer_option("problems", "synthetic problems per outlier ratio", "20", 1),
+       integer_option("focal-problems", "problems per ratio for the unknown-focal solver (0: skip)", "5", 0),
+       integer_option("dense-problems", "dense problems per case (0: skip the dense cases)", "3", 0),
+       integer_option("dense-focal-problems", "dense problems for the unknown-focal solver (0: skip)", "1", 0),
+       integer_option("dense-matches", "correct matches of the dense 50 % outlier case", "100000", 10),
+       integer_option("seed", "seed of the first problem", "1", 0),
+       integer_option("fps-reps", "repetitions of each FPS timing (median reported)", "5", 1),
+       flag_option("json", "print JSON instead of tables")});
   if (!parser.parse(args)) return 0;
   const int problems = parser.get_int("problems");
   const int focal_problems = parser.get_int("focal-problems");
@@ -145,10 +145,6 @@ int run_bench_pose(const Args& args) {
   const int dense_matches = parser.get_int("dense-matches");
   const int reps = parser.get_int("fps-reps");
   const int seed_arg = parser.get_int("seed");
-  if (problems < 1 || focal_problems < 0 || dense_problems < 0 || dense_focal_problems < 0 ||
-      dense_matches < 10 || reps < 1 || seed_arg < 0)
-    throw UsageError("--problems and --fps-reps must be >= 1, --dense-matches >= 10, "
-                     "--focal-problems, --dense-problems, --dense-focal-problems and --seed >= 0");
   const auto seed = std::uint64_t(seed_arg);
   const bool json = parser.has("json");
 

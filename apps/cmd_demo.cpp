@@ -60,18 +60,14 @@ int run_demo(const Args& args) {
       "camera (the map projected with the estimated pose above the image and its matches).",
       {{"out", "output folder (dataset/, overlays/, results.md, images.csv)", true, "trafficloc_demo"},
        {"style", "world style of the intersection: " + style_names(), true, "old_town"},
-       {"seed", "seed of the generated intersection (the paper preset's data uses 1)", true, "7"},
-       {"every", "localize every K-th test camera (288 in all)", true, "9"},
+       integer_option("seed", "seed of the generated intersection (the paper preset's data uses 1)", "7", 0),
+       integer_option("every", "localize every K-th test camera (288 in all)", "9", 1),
        {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
-       {"backend", "cpu or vulkan", true, "cpu"},
+       choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
        {"device", "Vulkan device index or name substring", true, ""},
-       {"threads", "CPU backend threads (0: all cores)", true, "0"},
-       {"force", "write into an existing --out folder that this command did not make", false, ""}});
+       threads_option(),
+       flag_option("force", "write into an existing --out folder that this command did not make")});
   if (!p.parse(args)) return 0;
-  if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
-  if (p.get_int("seed") < 0) throw UsageError("--seed must not be negative");
-  if (p.get_int("every") < 1) throw UsageError("--every must be positive");
-  if (p.get_int("threads") < 0) throw UsageError("--threads must not be negative");
   const fs::path out = p.get("out");
   const std::string style = p.get("style");
   const auto seed = std::uint64_t(p.get_int("seed"));

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
+#include "localize_options.hpp"
 #include "backend_choice.hpp"
 #include "bench_util.hpp"
 #include "command.hpp"
@@ -18,6 +19,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
+void write_text(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  f.close();
+  TL_CHECK(f.good(), "cannot write " << path);
+}
+
 int run_eval(const Args& args) {
   ArgParser p(
       "trafficloc eval --data DIR --split T1-T7|T1-T7_hard|T10|val|all [--model FILE] [--focal gt|estimated] [options]\n"
@@ -25,25 +33,24 @@ int run_eval(const Args& args) {
       "RRE (the paper's Euler sum and the geodesic angle), median RTE, RR (RRE < 10 deg and RTE < 5 m), means,\n"
       "runtime per image, and how well the verdict flags failures. 'val' is the held-out images of the train\n"
       "intersections (for choosing models; the test splits are for reporting).",
-      {{"data", "dataset folder", true, ""},
+      with_options({{"data", "dataset folder", true, ""},
        {"split", "T1-T7, T1-T7_hard, T10, val, all (the three test splits) or another split of the dataset", true, "all"},
        {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
-       {"focal", "gt (the images' intrinsics) or estimated", true, "gt"},
-       {"every", "evaluate every K-th image", true, "1"},
+       choice_option("focal", "gt (the images' intrinsics) or estimated", "gt", {"gt", "estimated"}),
+       integer_option("every", "evaluate every K-th image", "1", 1),
        {"out", "folder for results.md, results.json, images_<split>.csv, cdf.png", true, ""},
-       {"force", "write into an existing --out folder", false, ""},
-       {"backend", "cpu or vulkan", true, "cpu"},
+       flag_option("force", "write into an existing --out folder"),
+       choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
        {"device", "Vulkan device index or name substring", true, ""},
-       {"threads", "CPU backend threads (0: all cores)", true, "0"},
-       {"quiet", "no progress lines", false, ""}});
+       threads_option(),
+       flag_option("quiet", "no progress lines")},
+                   localize_option_specs()));
   if (!p.parse(args)) return 0;
-  if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
   if (p.get("data").empty()) throw UsageError("--data DIR is required");
   const std::string focal = p.get("focal");
-  if (focal != "gt" && focal != "estimated") throw UsageError("--focal expects gt or estimated, got '" + focal + "'");
   const int every = p.get_int("every");
-  if (every < 1) throw UsageError("--every must be positive");
   const std::string out = p.get("out");
+  if (!out.empty() && fs::exists(out) && !fs::is_directory(out)) throw UsageError("--out " + out + " is not a folder");
   if (!out.empty() && fs::exists(out) && !fs::is_empty(out) && !p.has("force"))
     throw UsageError("--out " + out + " exists and is not empty (use --force to write into it)");
   std::vector<std::string> splits;
@@ -63,6 +70,7 @@ int run_eval(const Args& args) {
     o.split = split;
     o.gt_focal = focal == "gt";
     o.every = every;
+    o.localize = localize_options_from(p);
     const double t0 = now_ms();
     if (!quiet)
       o.progress = [&](int done, int total) {
@@ -79,20 +87,28 @@ int run_eval(const Args& args) {
   for (const auto& r : results)
     md += format("| %s | %.0f | %d | %d | %.2f | %.2f |\n", r.summary.split.c_str(), r.mean_runtime_ms,
                  r.verdict.real_failures, r.verdict.flagged, r.verdict.precision(), r.verdict.recall());
-  std::printf("model %s, focal %s, every %d\n\n%s", model_path.c_str(), focal.c_str(), every, md.c_str());
+  const localize::LocalizeOptions lo = localize_options_from(p);
+  const std::string settings = format("top-tiles %d, frustum-threshold %g, min-groups %d, reprojection-threshold %g, sampling %s, final-solve %s",
+                                      lo.top_tiles, lo.frustum_threshold, lo.min_groups, lo.reprojection_threshold,
+                                      p.get("sampling").c_str(), p.get("final-solve").c_str());
+  std::printf("model %s, focal %s, every %d\n%s\n\n%s", model_path.c_str(), focal.c_str(), every, settings.c_str(), md.c_str());
   if (!out.empty()) {
-    fs::create_directories(out);
-    std::ofstream(fs::path(out) / "results.md") << md;
+    StagedOutputs outputs;  // all the files or none
+    outputs.create_folder(out);
+    write_text(outputs.staged(fs::path(out) / "results.md"), md);
     nlohmann::json j = nlohmann::json::parse(results_table_json(summaries));
     nlohmann::json extra = nlohmann::json::array();
     for (const auto& r : results)
       extra.push_back({{"split", r.summary.split}, {"runtime_ms", r.mean_runtime_ms},
                        {"verdict", {{"real_failures", r.verdict.real_failures}, {"flagged", r.verdict.flagged},
                                     {"precision", r.verdict.precision()}, {"recall", r.verdict.recall()}}}});
-    std::ofstream(fs::path(out) / "results.json") << nlohmann::json{{"model", model_path}, {"focal", focal}, {"every", every},
-                                                                    {"table", j}, {"splits", extra}}.dump(2) << "\n";
-    for (const auto& r : results) localize::write_image_csv((fs::path(out) / ("images_" + r.summary.split + ".csv")).string(), r.images);
-    localize::write_cdf_plot((fs::path(out) / "cdf.png").string(), results);
+    write_text(outputs.staged(fs::path(out) / "results.json"),
+               nlohmann::json{{"model", model_path}, {"focal", focal}, {"every", every}, {"localize", settings}, {"table", j}, {"splits", extra}}.dump(2) +
+                   "\n");
+    for (const auto& r : results)
+      localize::write_image_csv(outputs.staged(fs::path(out) / ("images_" + r.summary.split + ".csv")), r.images);
+    localize::write_cdf_plot(outputs.staged(fs::path(out) / "cdf.png"), results);
+    outputs.commit();
   }
   return 0;
 }

@@ -31,15 +31,19 @@ int run_eval_matches(const Args& args) {
               {{"data", "dataset folder", true, ""},
                {"split", "split (val: held-out images of the train intersections)", true, "val"},
                {"model", "model file (default: the shipped model)", true, ""},
-               {"every", "every K-th image of the split", true, "20"},
-               {"threads", "CPU backend threads (0: all cores)", true, "0"},
-               {"top-tiles", "localization: tiles kept after ranking", true, "3"},
-               {"frustum-threshold", "localization: in-frustum probability to keep a group", true, "0.5"},
-               {"min-groups", "localization: groups kept at least per tile", true, "20"},
-               {"no-mutual", "localization: no mutual nearest neighbour check", false, ""}});
+               integer_option("every", "every K-th image of the split", "20", 1),
+               threads_option(),
+               integer_option("top-tiles", "localization: tiles kept after ranking", "3", 1),
+               number_option("frustum-threshold", "localization: in-frustum probability to keep a group", "0.5", 0, 1),
+               integer_option("min-groups", "localization: groups kept at least per tile", "20", 0),
+               flag_option("no-mutual", "localization: no mutual nearest neighbour check")});
   if (!p.parse(args)) return 0;
-  if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
   if (p.get("data").empty()) throw UsageError("--data DIR is required");
+  localize::LocalizeOptions lo;
+  lo.top_tiles = p.get_int("top-tiles");
+  lo.frustum_threshold = float(p.get_double("frustum-threshold"));
+  lo.min_groups = p.get_int("min-groups");
+  lo.mutual_check = !p.has("no-mutual");
   const auto work = localize::split_images(p.get("data"), p.get("split"), p.get_int("every"));
   auto backend = make_backend("cpu", "", p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
@@ -48,7 +52,7 @@ int run_eval_matches(const Args& args) {
   io::Dataset ds(p.get("data"));
   train::SampleOptions so;
   so.augment = false;
-  double tp = 0, fp = 0, fn = 0, groups = 0, within1_cos = 0, within1_att = 0, coarse_px = 0, fine_px = 0, pairs = 0;
+  double tp = 0, fp = 0, fn = 0, groups = 0, within1_cos = 0, within1_att = 0, coarse_px = 0, pairs = 0;
   std::vector<double> fine_errors;
   double loc_matches = 0, loc_right = 0, loc_conf = 0, loc_right_conf = 0, loc_images = 0, loc_ok = 0;
   for (const auto& [name, images] : work) {
@@ -60,11 +64,6 @@ int run_eval_matches(const Args& args) {
       const RgbImage image = ds.image(rec, i);
       const DepthMap depth = ds.depth(rec, i);
       {  // The matches the localization path hands to PnP: how many are right under the true pose.
-        localize::LocalizeOptions lo;
-        lo.top_tiles = p.get_int("top-tiles");
-        lo.frustum_threshold = float(p.get_double("frustum-threshold"));
-        lo.min_groups = p.get_int("min-groups");
-        lo.mutual_check = !p.has("no-mutual");
         const localize::Localization loc = localize::localize(*net, image, rec.images[i].K, prepared, lo);
         const auto& mm = loc.matches_all;
         for (std::size_t q = 0; q < mm.pixels.size(); ++q) {

@@ -13,9 +13,9 @@ namespace trafficloc::cli {
 namespace {
 
 int run_model_info(const Args& args) {
-  ArgParser p("trafficloc model info FILE\nPrints a model file's kind, config and tensors (checks the checksum).", {});
+  ArgParser p("trafficloc model info FILE\nPrints a model file's kind, config and tensors (checks the checksum).", {},
+              {1, 1, "one model file"});
   if (!p.parse(args)) return 0;
-  if (p.positional().size() != 1) throw UsageError("expected one model file");
   const nn::ModelFileContents f = nn::read_model_file(p.positional()[0]);
   std::int64_t values = 0;
   for (const auto& t : f.tensors) values += std::int64_t(t.values.size());
@@ -30,13 +30,11 @@ int run_model_convert(const Args& args) {
               "Rewrites a model file (or a checkpoint's weights) as a weights file, fp16 with --fp16.",
               {{"in", "model file or checkpoint", true, ""},
                {"out", "weights file to write", true, ""},
-               {"fp16", "store the tensors as fp16", false, ""},
-               {"force", "overwrite --out", false, ""}});
+               flag_option("fp16", "store the tensors as fp16"),
+               flag_option("force", "overwrite --out")});
   if (!p.parse(args)) return 0;
-  if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
   if (p.get("in").empty() || p.get("out").empty()) throw UsageError("--in and --out are required");
-  if (std::filesystem::exists(p.get("out")) && !p.has("force"))
-    throw UsageError("--out " + p.get("out") + " exists (use --force to overwrite)");
+  check_output_file(p.get("out"), "out", p.has("force"));
   cpu::CpuBackend cpu(1);
   const auto net = model::load_model(cpu, p.get("in"));
   model::save_model(*net, p.get("out"), p.has("fp16"));

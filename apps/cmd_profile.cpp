@@ -22,17 +22,18 @@ int run_profile(const Args& args) {
               "second: time per kernel (calls, total, mean, share) and per stage; the CPU backend's stages beside it.",
               {{"map", "point cloud map", true, ""},
                {"image", "camera image", true, ""},
-               {"hfov", "horizontal field of view in degrees", true, "90"},
+               number_option("hfov", "horizontal field of view in degrees", "90", 1, 179),
                {"model", "model file (default: the shipped model)", true, ""},
                {"device", "Vulkan device index or name substring", true, ""},
-               {"threads", "CPU backend threads (0: all cores)", true, "0"},
+               threads_option(),
                {"trace", "write a Chrome trace (Perfetto, chrome://tracing) of the profiled run", true, ""},
-               {"no-cpu", "skip the CPU backend comparison", false, ""}});
+               flag_option("no-cpu", "skip the CPU backend comparison")});
   if (!p.parse(args)) return 0;
-  if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
   if (p.get("map").empty() || p.get("image").empty()) throw UsageError("--map and --image are required");
   const double hfov = p.get_double("hfov");
-  if (!(hfov > 1 && hfov < 179)) throw UsageError("--hfov expects degrees in (1, 179)");
+  if (!(hfov > 1 && hfov < 179)) throw UsageError("--hfov expects degrees in (1, 179), got '" + p.get("hfov") + "'");
+  const int threads = p.get_int("threads");
+  check_output_file(p.get("trace"), "trace", true);
   const RgbImage image = read_png(p.get("image"));
   const Intrinsics K = Intrinsics::from_hfov(image.width, image.height, hfov * M_PI / 180);
   const PointCloud map = read_point_cloud(p.get("map"));
@@ -52,7 +53,7 @@ int run_profile(const Args& args) {
   std::printf("| stage | vulkan ms |%s\n|---|---|%s\n", p.has("no-cpu") ? "" : " cpu ms |", p.has("no-cpu") ? "" : "---|");
   localize::StageTimes cpu_times;
   if (!p.has("no-cpu")) {
-    cpu::CpuBackend cpu(p.get_int("threads"));
+    cpu::CpuBackend cpu(threads);
     const auto cpu_net = model::load_model(cpu, model_path);
     localize::localize(*cpu_net, image, K, prepared);
     cpu_times = localize::localize(*cpu_net, image, K, prepared).times;
@@ -67,7 +68,11 @@ int run_profile(const Args& args) {
   row("total", r.times.total_ms, cpu_times.total_ms);
   std::printf("\nkernel time on the device: %.1f ms of %.1f ms wall\n", gpu.context().profiler().total_us() / 1000.0,
               r.times.total_ms);
-  if (!p.get("trace").empty()) gpu.context().profiler().write_chrome_trace(p.get("trace"));
+  if (!p.get("trace").empty()) {
+    StagedOutputs outputs;
+    gpu.context().profiler().write_chrome_trace(outputs.staged(p.get("trace")));
+    outputs.commit();
+  }
   return 0;
 }
 

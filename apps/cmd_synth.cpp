@@ -1,9 +1,12 @@
 // `trafficloc synth`: generate a synthetic intersection dataset; `trafficloc synth preview`:
 // pictures to check one at a glance.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
+#include <map>
 
 #include "args.hpp"
 #include "command.hpp"
@@ -27,9 +30,35 @@ std::string duration_text(double s) {
   return buf;
 }
 
-void parse_resolution(const std::string& text, int& w, int& h) {
-  if (std::sscanf(text.c_str(), "%dx%d", &w, &h) != 2 || w <= 0 || h <= 0 || w > 8192 || h > 8192)
-    throw UsageError("--resolution expects WIDTHxHEIGHT, e.g. 512x288 or 1920x1080, got '" + text + "'");
+// A failed run leaves no partial dataset behind: unless a finished intersection is there (a
+// dataset generated in part is a valid one, which --resume continues), everything the run
+// created is removed: the folder if it did not exist, else the entries it added or, with
+// --overwrite, replaced (the ones still as they were stay). The generator itself removes a
+// half-written intersection.
+using Entries = std::map<std::string, fs::file_time_type>;
+
+Entries folder_entries(const fs::path& root) {
+  Entries entries;
+  std::error_code ec;
+  if (fs::is_directory(root, ec))
+    for (const auto& e : fs::directory_iterator(root, ec)) entries[e.path().filename().string()] = fs::last_write_time(e.path(), ec);
+  return entries;
+}
+
+void remove_partial_dataset(const fs::path& root, const std::optional<fs::path>& created, const Entries& before,
+                            bool overwrite) {
+  std::error_code ec;
+  if (!fs::is_directory(root, ec)) return;
+  for (const auto& e : fs::directory_iterator(root, ec))
+    if (fs::exists(e.path() / "intersection.json", ec)) return;
+  if (created) {
+    fs::remove_all(*created, ec);
+    return;
+  }
+  for (const auto& [name, time] : folder_entries(root)) {
+    const auto it = before.find(name);
+    if (it == before.end() || (overwrite && it->second != time)) fs::remove_all(root / name, ec);
+  }
 }
 
 int run_synth(const Args& args) {
@@ -39,33 +68,27 @@ int run_synth(const Args& args) {
       "intersection, camera images with depth and poses, tiles with their associated images\n"
       "(format: docs/dataset_format.md). Same seed and settings give byte-identical files.",
       {{"out", "dataset folder to write", true, ""},
-       {"preset", "paper (75 intersections, 55,776 images) or small (3 intersections)", true, "small"},
-       {"seed", "global seed", true, "1"},
+       choice_option("preset", "paper (75 intersections, 55,776 images) or small (3 intersections)", "small",
+                     {"small", "paper"}),
+       integer_option("seed", "global seed", "1", 0, std::numeric_limits<long long>::max()),
        {"resolution", "image size WIDTHxHEIGHT (the paper: 1920x1080)", true, "512x288"},
-       {"threads", "worker threads", true, "2"},
-       {"no-depth", "do not write depth images", false, ""},
-       {"overwrite", "replace an existing dataset folder", false, ""},
-       {"resume", "continue an interrupted run, keeping finished intersections", false, ""},
-       {"max-intersections", "stop after generating this many intersections (resume later)", true, "-1"},
+       integer_option("threads", "worker threads", "2", 1, 256),
+       flag_option("no-depth", "do not write depth images"),
+       flag_option("overwrite", "replace an existing dataset folder"),
+       flag_option("resume", "continue an interrupted run, keeping finished intersections"),
+       integer_option("max-intersections", "stop after generating this many intersections (resume later; -1: all)",
+                      "-1", -1),
        {"only", "comma-separated intersection names: generate only these (the rest can follow with --resume)", true, ""},
-       {"quiet", "no progress lines", false, ""}});
+       flag_option("quiet", "no progress lines")});
   if (!p.parse(args)) return 0;
-  if (!p.positional().empty()) throw UsageError("unexpected argument '" + p.positional()[0] + "'");
   const std::string out = p.get("out");
   if (out.empty()) throw UsageError("--out DIR is required");
-  long long seed = -1;
-  try {
-    std::size_t used = 0;
-    seed = std::stoll(p.get("seed"), &used);
-    if (used != p.get("seed").size()) seed = -1;
-  } catch (const std::exception&) {
-    seed = -1;
-  }
-  if (seed < 0) throw UsageError("--seed expects a non-negative integer, got '" + p.get("seed") + "'");
-  sim::GeneratorSettings settings = sim::preset_settings(p.get("preset"), static_cast<std::uint64_t>(seed));
-  parse_resolution(p.get("resolution"), settings.width, settings.height);
+  sim::GeneratorSettings settings =
+      sim::preset_settings(p.get("preset"), static_cast<std::uint64_t>(p.get_integer("seed")));
+  const auto size = dims_value(p.get("resolution"), "resolution", 2, 1, 8192, "WIDTHxHEIGHT, e.g. 512x288 or 1920x1080");
+  settings.width = int(size[0]);
+  settings.height = int(size[1]);
   settings.threads = p.get_int("threads");
-  if (settings.threads < 1 || settings.threads > 256) throw UsageError("--threads must be in 1..256");
   settings.depth = !p.has("no-depth");
   sim::GenerateOptions options;
   options.overwrite = p.has("overwrite");
@@ -73,17 +96,19 @@ int run_synth(const Args& args) {
   if (options.overwrite && options.resume) throw UsageError("--overwrite and --resume exclude each other");
   options.max_intersections = p.get_int("max-intersections");
   if (p.has("only")) {
-    std::string list = p.get("only"), item;
-    for (std::size_t i = 0; i <= list.size(); ++i) {
-      if (i == list.size() || list[i] == ',') {
-        if (!item.empty()) options.only.push_back(item);
-        item.clear();
-      } else {
-        item += list[i];
-      }
+    options.only = list_value(p.get("only"), "only");
+    std::string names;
+    for (std::size_t i = 0; i < settings.intersections.size() && i < 5; ++i)
+      names += (i ? ", " : "") + settings.intersections[i].name;
+    if (settings.intersections.size() > 5) names += ", ...";
+    for (const auto& name : options.only) {
+      bool known = false;
+      for (const auto& spec : settings.intersections) known = known || spec.name == name;
+      if (!known)
+        throw UsageError("--only: preset " + settings.preset + " has no intersection named '" + name + "' (" + names + ")");
     }
-    if (options.only.empty()) throw UsageError("--only expects intersection names, e.g. city_01,downtown_01");
   }
+  if (fs::exists(out) && !fs::is_directory(out)) throw UsageError("--out " + out + " is not a folder");
   const bool quiet = p.has("quiet");
   auto last = std::chrono::steady_clock::now() - std::chrono::seconds(10);
   options.progress = [&](const sim::GenerationProgress& g) {
@@ -98,7 +123,16 @@ int run_synth(const Args& args) {
   std::cerr << "synth: preset " << settings.preset << ", " << settings.intersections.size() << " intersections, "
             << sim::total_images(settings) << " images at " << settings.width << "x" << settings.height << " -> "
             << out << "\n";
-  const auto r = sim::generate_dataset(out, settings, options);
+  const std::optional<fs::path> created = missing_ancestor(out);
+  const Entries before = folder_entries(out);
+  sim::GenerationReport r;
+  try {
+    r = sim::generate_dataset(out, settings, options);
+  } catch (...) {
+    if (!quiet) std::fprintf(stderr, "\n");
+    remove_partial_dataset(out, created, before, options.overwrite);
+    throw;
+  }
   if (!quiet) std::fprintf(stderr, "\n");
   std::printf("generated %d intersections (%d already done), %zu images in %.1f s\n", r.generated, r.skipped,
               r.images, r.seconds);
@@ -116,24 +150,27 @@ int run_synth_preview(const Args& args) {
               "Writes one picture per intersection: camera images with the map projected (coloured by depth)\n"
               "and a top view of the map with the camera positions.",
               {{"out", "folder for the pictures (default: DATASET/preview)", true, ""},
-               {"images", "camera images per picture", true, "4"},
-               {"panel-width", "width of each camera image in the picture (pixels)", true, "512"},
-               {"top-size", "size of the top view (pixels)", true, "576"},
-               {"only", "only this intersection", true, ""}});
+               integer_option("images", "camera images per picture", "4", 1, 16),
+               integer_option("panel-width", "width of each camera image in the picture (pixels)", "512", 64, 4096),
+               integer_option("top-size", "size of the top view (pixels)", "576", 64, 4096),
+               {"only", "only this intersection", true, ""}},
+              {1, 1, "one DATASET folder"});
   if (!p.parse(args)) return 0;
-  if (p.positional().size() != 1) throw UsageError("expected one DATASET folder");
   const io::Dataset dataset(p.positional()[0]);
   const std::string out = p.has("out") ? p.get("out") : (fs::path(dataset.root()) / "preview").string();
-  fs::create_directories(out);
   sim::PreviewOptions options;
-  const int n = p.get_int("images");
-  if (n < 1 || n > 16) throw UsageError("--images must be in 1..16");
-  options.images = std::size_t(n);
+  options.images = std::size_t(p.get_int("images"));
   options.panel_width = p.get_int("panel-width");
   options.top_view_size = p.get_int("top-size");
-  if (options.panel_width < 64 || options.panel_width > 4096 || options.top_view_size < 64 || options.top_view_size > 4096)
-    throw UsageError("--panel-width and --top-size must be in 64..4096");
-  int written = 0, pending = 0;
+  if (p.has("only")) {
+    const auto& all = dataset.index().intersections;
+    if (std::none_of(all.begin(), all.end(), [&](const auto& e) { return e.name == p.get("only"); }))
+      throw UsageError("--only: dataset " + p.positional()[0] + " has no intersection named '" + p.get("only") + "'");
+  }
+  StagedOutputs outputs;
+  outputs.create_folder(out);
+  int pending = 0;
+  std::vector<std::string> written;
   for (const auto& e : dataset.index().intersections) {
     if (p.has("only") && e.name != p.get("only")) continue;
     if (!fs::exists(fs::path(dataset.folder(e.name)) / "intersection.json")) {
@@ -142,12 +179,13 @@ int run_synth_preview(const Args& args) {
     }
     const auto rec = dataset.intersection(e.name);
     const std::string path = (fs::path(out) / (e.name + ".png")).string();
-    write_png(path, sim::preview_intersection(dataset, rec, options));
-    std::cout << path << "\n";
-    ++written;
+    write_png(outputs.staged(path), sim::preview_intersection(dataset, rec, options));
+    written.push_back(path);
   }
   if (pending > 0) std::cerr << "preview: " << pending << " intersections not generated yet, skipped\n";
-  TL_CHECK(written > 0, "no intersection to preview" << (p.has("only") ? " named " + p.get("only") : std::string()));
+  TL_CHECK(!written.empty(), "no intersection to preview" << (p.has("only") ? " named " + p.get("only") : std::string()));
+  outputs.commit();
+  for (const auto& path : written) std::cout << path << "\n";
   return 0;
 }
 

@@ -11,12 +11,14 @@ namespace {
 
 int run_train_plot(const Args& args) {
   ArgParser p("trafficloc train plot RUN [--out FILE]\nDraws RUN/log.csv (loss terms over steps) into RUN/curves.png.",
-              {{"out", "PNG to write (default RUN/curves.png)", true, ""}});
+              {{"out", "PNG to write (default RUN/curves.png)", true, ""}}, {1, 1, "one run folder"});
   if (!p.parse(args)) return 0;
-  if (p.positional().size() != 1) throw UsageError("expected one run folder");
   const std::filesystem::path run = p.positional()[0];
   const std::string path = p.get("out").empty() ? (run / "curves.png").string() : p.get("out");
-  train::plot_training_curves((run / "log.csv").string(), path);
+  check_output_file(path, "out", true);
+  StagedOutputs outputs;
+  train::plot_training_curves((run / "log.csv").string(), outputs.staged(path));
+  outputs.commit();
   std::printf("wrote %s\n", path.c_str());
   return 0;
 }

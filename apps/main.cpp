@@ -23,10 +23,16 @@ std::vector<std::string> split_words(const std::string& s) {
   return words;
 }
 
+// Messages end up on one line of stderr.
+std::string one_line(std::string s) {
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  for (std::size_t i; (i = s.find('\n')) != std::string::npos;) s.replace(i, 1, "; ");
+  return s;
+}
+
 void print_help() {
   auto commands = command_registry();
-  std::sort(commands.begin(), commands.end(),
-            [](const Command& a, const Command& b) { return a.name < b.name; });
+  std::sort(commands.begin(), commands.end(), [](const Command& a, const Command& b) { return a.name < b.name; });
   std::cout << "trafficloc: localize traffic cameras in 3D LiDAR maps\n\n"
                "Usage: trafficloc <command> [options]   (trafficloc <command> --help for more)\n\n"
                "Commands:\n";
@@ -63,16 +69,30 @@ int main(int argc, char** argv) {
     }
   }
   if (!best) {
-    std::cerr << "trafficloc: unknown command '" << args[0] << "' (see trafficloc --help)\n";
+    // A group of commands ("bench", "model") without one of its own words after it.
+    std::string group;
+    for (const auto& c : command_registry()) {
+      const auto words = split_words(c.name);
+      if (words.size() > 1 && words[0] == args[0]) group += (group.empty() ? "" : ", ") + c.name;
+    }
+    if (group.empty()) {
+      std::cerr << "trafficloc: unknown command '" << args[0] << "' (see trafficloc --help)\n";
+    } else if (args.size() > 1 && (args[1] == "-h" || args[1] == "--help")) {
+      std::cout << "trafficloc " << args[0] << " commands: " << group << "\n";
+      return 0;
+    } else {
+      std::cerr << "trafficloc: unknown command '" << args[0] << (args.size() > 1 ? " " + args[1] : std::string())
+                << "' (" << group << "; see trafficloc --help)\n";
+    }
     return 2;
   }
   try {
     return best->run(Args(args.begin() + static_cast<long>(best_words), args.end()));
   } catch (const UsageError& e) {
-    std::cerr << "trafficloc " << best->name << ": " << e.what() << "\n";
+    std::cerr << "trafficloc " << best->name << ": " << one_line(e.what()) << "\n";
     return 2;
   } catch (const std::exception& e) {
-    std::cerr << "trafficloc " << best->name << ": error: " << e.what() << "\n";
+    std::cerr << "trafficloc " << best->name << ": error: " << one_line(e.what()) << "\n";
     return 1;
   }
 }

@@ -255,6 +255,11 @@ GenerationReport generate_dataset(const std::string& root_str, const GeneratorSe
   TL_CHECK(settings.width > 0 && settings.height > 0 && settings.hfov_deg > 0 && settings.hfov_deg < 180,
            "invalid camera " << settings.width << "x" << settings.height << ", hfov " << settings.hfov_deg);
   TL_CHECK(!(options.overwrite && options.resume), "choose either overwrite or resume, not both");
+  for (const auto& name : options.only) {
+    bool known = false;
+    for (const auto& spec : settings.intersections) known = known || spec.name == name;
+    TL_CHECK(known, "preset " << settings.preset << " has no intersection named '" << name << "'");
+  }
   const fs::path root(root_str);
   const std::string settings_text = settings_json(settings);
   const fs::path index_path = root / "dataset.json";
@@ -311,11 +316,6 @@ GenerationReport generate_dataset(const std::string& root_str, const GeneratorSe
     progress.eta_s = progress.images_per_s > 0 ? left / progress.images_per_s : 0;
     if (options.progress) options.progress(progress);
   };
-  for (const auto& name : options.only) {
-    bool known = false;
-    for (const auto& spec : settings.intersections) known = known || spec.name == name;
-    TL_CHECK(known, "preset " << settings.preset << " has no intersection named '" << name << "'");
-  }
   for (const auto& spec : settings.intersections) {
     if (!options.only.empty() && std::find(options.only.begin(), options.only.end(), spec.name) == options.only.end())
       continue;
@@ -339,11 +339,18 @@ GenerationReport generate_dataset(const std::string& root_str, const GeneratorSe
     if (fs::exists(dir)) fs::remove_all(dir);  // a half-written intersection from an interrupted run
     progress.current = spec.name;
     IntersectionTiming timing;
-    const auto rec = generate_intersection(dir.string(), spec, settings, &timing, [&] {
-      ++progress.images_done;
-      ++generated_images;
-      report_progress();
-    });
+    io::IntersectionRecord rec;
+    try {
+      rec = generate_intersection(dir.string(), spec, settings, &timing, [&] {
+        ++progress.images_done;
+        ++generated_images;
+        report_progress();
+      });
+    } catch (...) {
+      std::error_code ec;
+      fs::remove_all(dir, ec);  // no half-written intersection
+      throw;
+    }
     ++report.generated;
     ++progress.intersections_done;
     report.images += rec.images.size();

@@ -1,0 +1,20 @@
+#pragma once
+// The localization settings a user may change, shared by localize, eval and profile: one list
+// of options, one reader, so the commands cannot drift apart.
+#include <vector>
+
+#include "args.hpp"
+#include "trafficloc/localize/localizer.hpp"
+
+namespace trafficloc::cli {
+
+// --top-tiles, --frustum-threshold, --min-groups, --reprojection-threshold, --sampling,
+// --final-solve, with LocalizeOptions' defaults.
+std::vector<OptionSpec> localize_option_specs();
+
+localize::LocalizeOptions localize_options_from(const ArgParser& p);
+
+// `base` followed by `extra`.
+std::vector<OptionSpec> with_options(std::vector<OptionSpec> base, const std::vector<OptionSpec>& extra);
+
+}  // namespace trafficloc::cli
