@@ -13,10 +13,7 @@ layout(push_constant) uniform Params {
   int out_batch4;
 } p;
 
-void main() {
-  const int idx = int(gl_GlobalInvocationID.x);
-  const int batch = int(gl_WorkGroupID.y);
-  if (idx >= p.rows_out * p.cols4_out) return;
+void pack_texel(int idx, int batch) {
   const int r = idx / p.cols4_out;
   const int c0 = 4 * (idx % p.cols4_out);
   vec4 v = vec4(0.0);
@@ -26,4 +23,12 @@ void main() {
       if (c0 + i < p.cols_in) v[i] = src[base + (c0 + i) * p.col_stride];
   }
   dst[batch * p.out_batch4 + idx] = v;
+}
+
+// Grid-stride: a big operand (more texels than 64 x the device's workgroup-count limit) is
+// covered by fewer workgroups, each packing several texels.
+void main() {
+  const int batch = int(gl_WorkGroupID.y);
+  const int stride = int(gl_NumWorkGroups.x) * 64;
+  for (int idx = int(gl_GlobalInvocationID.x); idx < p.rows_out * p.cols4_out; idx += stride) pack_texel(idx, batch);
 }

@@ -99,8 +99,8 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
     BufferSlice base = rebase(src, rem);
     PackPush pp{int32_t(rows_out), int32_t(cols4_out), int32_t(rows_in), int32_t(cols_in), int32_t(row_stride),
                 int32_t(col_stride), int32_t(rem), int32_t(batch_stride), int32_t(per_batch4)};
-    ctx.dispatch({"linalg/gemm_pack"}, {in(base), out(op.slice)}, pp,
-                 uint32_t(ceil_div(per_batch4, 64)), uint32_t(d.batch));
+    const int64_t groups = std::min<int64_t>(ceil_div(per_batch4, 64), int64_t(ctx.device().max_workgroup_count[0]));
+    ctx.dispatch({"linalg/gemm_pack"}, {in(base), out(op.slice)}, pp, uint32_t(groups), uint32_t(d.batch));
     return op;
   };
 

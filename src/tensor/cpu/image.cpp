@@ -1,4 +1,5 @@
 // CPU kernels for image ops: im2col/col2im, depthwise convolution, 2x2 max-pool, bilinear x2.
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -174,9 +175,16 @@ void CpuKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const
             for (int64_t oy = 0; oy < g.Ho; ++oy) {
               const int64_t yy = oy * g.stride - g.pad + i;
               if (yy < 0 || yy >= g.H) continue;
-              const T* grow = go + oy * g.Wo;
-              const T* irow = img + yy * g.W - g.pad + j;
-              for (int64_t ox = lo; ox < hi; ++ox) acc += grow[ox] * irow[ox * g.stride];
+              if (hi <= lo) continue;
+              // Eigen's dot products are vectorised (a plain loop is not: it may not reorder
+              // the float sum).
+              const Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>> grow(go + oy * g.Wo + lo, hi - lo);
+              const T* irow = img + yy * g.W - g.pad + j + lo * g.stride;
+              if (g.stride == 1)
+                acc += grow.dot(Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>>(irow, hi - lo));
+              else
+                acc += grow.dot(Eigen::Map<const Eigen::Matrix<T, Eigen::Dynamic, 1>, 0, Eigen::InnerStride<>>(
+                    irow, hi - lo, Eigen::InnerStride<>(g.stride)));
             }
           }
           pdw[(c * g.kh + i) * g.kw + j] = acc;
