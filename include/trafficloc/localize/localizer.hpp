@@ -48,10 +48,13 @@ struct LocalizeOptions {
   bool mutual_check = true;
   // Inlier threshold in pixels of the input image; <= 0: 1 % of the image width (at least 3).
   double reprojection_threshold = 0;
-  // PnP sampling ordered by the match confidences (PROSAC) instead of uniform.
+  // PnP sampling ordered by the match confidences (PROSAC) instead of uniform. Off: on val it
+  // registered fewer images (25.0 % against 30.0 %, docs/accuracy.md); the confidences do not
+  // rank correct matches first well enough.
   bool prosac = false;
-  // The final solve on the inliers of the tiles that agree with the best one, or of all tiles.
-  FinalSolve final_solve = FinalSolve::all_tiles;
+  // The final solve on the inliers of the tiles that agree with the leading one (val: 33.6 %
+  // against 30.0 % with every tile's inliers), or of all tiles (the paper).
+  FinalSolve final_solve = FinalSolve::agreeing_tiles;
   std::uint64_t seed = 1;
 };
 
