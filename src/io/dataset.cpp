@@ -10,16 +10,14 @@ namespace trafficloc::io {
 namespace fs = std::filesystem;
 
 std::string capture_split_of(const std::string& evaluation_split) {
-  if (evaluation_split == "train") return "train";
+  TL_CHECK(!evaluation_split.empty(), "empty evaluation split name");
   if (evaluation_split == "T1-T7" || evaluation_split == "T10") return "test";
   if (evaluation_split == "T1-T7_hard") return "test_hard";
-  TL_CHECK(false, "unknown evaluation split '" << evaluation_split << "' (expected train, T1-T7, T1-T7_hard or T10)");
-  return {};
+  return evaluation_split;  // "train", and a dataset's own split names
 }
 
 std::vector<std::size_t> images_of_split(const IntersectionRecord& record, const std::string& capture_split) {
-  TL_CHECK(capture_split == "train" || capture_split == "test" || capture_split == "test_hard",
-           "unknown capture split '" << capture_split << "' (expected train, test or test_hard)");
+  TL_CHECK(!capture_split.empty(), "empty capture split name");
   std::vector<std::size_t> out;
   for (std::size_t i = 0; i < record.images.size(); ++i)
     if (record.images[i].split == capture_split) out.push_back(i);
@@ -51,7 +49,8 @@ RgbImage Dataset::image(const IntersectionRecord& r, std::size_t i) const {
 
 DepthMap Dataset::depth(const IntersectionRecord& r, std::size_t i) const {
   TL_CHECK(i < r.images.size(), "image " << i << " of " << r.name << " does not exist");
-  TL_CHECK(!r.images[i].depth.empty(), r.name << " has no depth images");
+  TL_CHECK(!r.images[i].depth.empty(), "image " << i << " (" << r.images[i].image << ") of " << r.name
+                                                << " has no depth image (its depth is empty)");
   return read_depth_png((fs::path(folder(r.name)) / r.images[i].depth).string());
 }
 

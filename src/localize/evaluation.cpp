@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/io/dataset.hpp"
@@ -14,18 +15,25 @@ namespace trafficloc::localize {
 
 namespace fs = std::filesystem;
 
-std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const std::string& data, const std::string& split,
-                                                                          int every, int validation_every_groups) {
+std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const std::string& data,
+                                                                           const std::string& split, int every,
+                                                                           int validation_every_groups) {
   TL_CHECK(every >= 1, "eval: --every must be positive");
   io::Dataset ds(data);
   const bool val = split == "val";
   const auto it = ds.index().splits.find(val ? "train" : split);
-  TL_CHECK(it != ds.index().splits.end(), "eval: the dataset has no split '" << split << "'");
+  TL_CHECK(it != ds.index().splits.end(), "eval: the dataset has no split '"
+                                              << split << "'"
+                                              << (val ? " (val is the held-out images of the train split)" : ""));
   const std::string capture = val ? "train" : io::capture_split_of(split);
   std::vector<std::pair<std::string, std::vector<std::size_t>>> out;
+  std::set<std::string> present;  // the split values of the intersections' images, for the error
+  int records = 0;
   for (const std::string& name : it->second) {
     if (!fs::exists(fs::path(ds.folder(name)) / "intersection.json")) continue;  // not generated
     const io::IntersectionRecord rec = ds.intersection(name);
+    ++records;
+    for (const io::ImageRecord& im : rec.images) present.insert(im.split);
     std::vector<std::size_t> chosen;
     for (std::size_t i : io::images_of_split(rec, capture)) {
       if (val && rec.images[i].capture_group % validation_every_groups != 0) continue;
@@ -35,7 +43,30 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const
     for (std::size_t k = 0; k < chosen.size(); k += std::size_t(every)) kept.push_back(chosen[k]);
     if (!kept.empty()) out.push_back({name, kept});
   }
-  TL_CHECK(!out.empty(), "eval: split '" << split << "' of " << data << " has no generated images");
+  TL_CHECK(records > 0, "eval: split '" << split << "' of " << data << " has no generated images");
+  if (out.empty()) {
+    std::string values;
+    for (const std::string& v : present) values += (values.empty() ? "" : ", ") + v;
+    TL_CHECK(!val || present.count(capture) == 0,
+             "eval: split 'val' of " << data
+                                     << " has no held-out image (train images whose capture_group is a multiple of "
+                                     << validation_every_groups << ")");
+    TL_CHECK(false, "eval: split '" << split << "' of " << data
+                                    << " has no images: none of its intersections has an image"
+                                    << " whose split is '" << capture << "' (their images' split values: "
+                                    << (values.empty() ? "none, they have no images" : values) << ")");
+  }
+  return out;
+}
+
+std::vector<std::string> evaluation_splits_of(const std::string& data, const std::string& requested) {
+  TL_CHECK(!requested.empty(), "eval: empty split name");
+  if (requested != "all") return {requested};
+  const io::Dataset ds(data);
+  std::vector<std::string> out;
+  for (const auto& [name, intersections] : ds.index().splits)
+    if (name != "train") out.push_back(name);
+  TL_CHECK(!out.empty(), "eval: " << data << " has no split besides train to evaluate");
   return out;
 }
 
@@ -54,8 +85,8 @@ EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
     for (std::size_t i : images) {
       const io::ImageRecord& ir = rec.images[i];
       const RgbImage image = ds.image(rec, i);
-      const Localization loc = localize(net, image, o.gt_focal ? std::optional<Intrinsics>(ir.K) : std::nullopt, prepared,
-                                        o.localize);
+      const Localization loc =
+          localize(net, image, o.gt_focal ? std::optional<Intrinsics>(ir.K) : std::nullopt, prepared, o.localize);
       ImageResult ires;
       ires.intersection = name;
       ires.image = int(i);
@@ -109,7 +140,8 @@ void write_cdf_plot(const std::string& path, const std::vector<EvalResult>& resu
   // Two panels: fraction of images with RRE (geodesic, deg) <= x over [0, 20] and RTE (m) <= x over [0, 10].
   const int pw = 420, ph = 300, margin = 46;
   cv::Mat img(ph + 2 * margin, 2 * (pw + 2 * margin), CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Scalar colours[] = {{200, 60, 30}, {30, 120, 220}, {40, 160, 60}, {150, 60, 180}, {90, 90, 90}, {0, 160, 160}};
+  const cv::Scalar colours[] = {{200, 60, 30},  {30, 120, 220}, {40, 160, 60},
+                                {150, 60, 180}, {90, 90, 90},   {0, 160, 160}};
   for (int panel = 0; panel < 2; ++panel) {
     const int x0 = panel * (pw + 2 * margin) + margin, y0 = margin;
     const double xmax = panel == 0 ? 20.0 : 10.0;
@@ -123,9 +155,11 @@ void write_cdf_plot(const std::string& path, const std::vector<EvalResult>& resu
     for (int g = 0; g <= 4; ++g) {
       char buf[16];
       std::snprintf(buf, sizeof buf, "%g", xmax * g / 4);
-      cv::putText(img, buf, {x0 + g * pw / 4 - 8, y0 + ph + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(img, buf, {x0 + g * pw / 4 - 8, y0 + ph + 16}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1,
+                  cv::LINE_AA);
       std::snprintf(buf, sizeof buf, "%d%%", 25 * g);
-      cv::putText(img, buf, {x0 - 40, y0 + ph - g * ph / 4 + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::putText(img, buf, {x0 - 40, y0 + ph - g * ph / 4 + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0), 1,
+                  cv::LINE_AA);
     }
     for (std::size_t s = 0; s < results.size(); ++s) {
       std::vector<double> v;
@@ -135,14 +169,15 @@ void write_cdf_plot(const std::string& path, const std::vector<EvalResult>& resu
       std::vector<cv::Point> pts;
       for (int px = 0; px <= pw; ++px) {
         const double x = xmax * px / pw;
-        const double frac = double(std::upper_bound(v.begin(), v.end(), x) - v.begin()) / std::max<std::size_t>(1, v.size());
+        const double frac =
+            double(std::upper_bound(v.begin(), v.end(), x) - v.begin()) / std::max<std::size_t>(1, v.size());
         pts.push_back({x0 + px, y0 + ph - int(std::lround(frac * ph))});
       }
       const cv::Scalar col = colours[s % 6];
       cv::polylines(img, pts, false, col, 2, cv::LINE_AA);
       if (panel == 0)
-        cv::putText(img, results[s].summary.split, {x0 + pw - 110, y0 + ph - 12 - 18 * int(s)}, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                    col, 1, cv::LINE_AA);
+        cv::putText(img, results[s].summary.split, {x0 + pw - 110, y0 + ph - 12 - 18 * int(s)},
+                    cv::FONT_HERSHEY_SIMPLEX, 0.5, col, 1, cv::LINE_AA);
     }
   }
   RgbImage out(img.cols, img.rows);

@@ -106,6 +106,11 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   }
 
   TL_CHECK(!scenes.empty(), "train: no train intersection of " << o.data << " has been generated");
+  // Pairs come from the tiles' image lists, which only the generator writes (a dataset from
+  // another tool has none): without them an epoch would have no step.
+  TL_CHECK(train_images > 0, "train: no map tile of "
+                                 << o.data << "'s train intersections lists a train image (tiles[] of "
+                                 << "intersection.json, written by trafficloc synth): training needs them");
   fs::create_directories(o.out);
   const fs::path ckpt = fs::path(o.out) / "last.ckpt";
   TL_CHECK(o.resume || !fs::exists(ckpt), "train: " << o.out << " already holds a run (use --resume to continue it)");

@@ -175,6 +175,20 @@ std::vector<Seed> dataset_seeds(const fs::path& work) {
   s.push_back({"broken_types.json", replaced(rb, "\"crop_min\": [", "\"crop_min\": [\"x\","), false});
   s.push_back({"broken_range.json", replaced(rb, "\"capture_group\": 0", "\"capture_group\": 1e20"), false});
   s.push_back({"broken_negative.json", replaced(rb, "\"points\": 4096", "\"points\": -4096.5"), false});
+  // A dataset from another tool: only the required fields, its own split name.
+  const std::string pose = "[[1, 0, 0, 0], [0, 0, -1, 6], [0, 1, 0, 2], [0, 0, 0, 1]]";
+  const std::string foreign =
+      R"({"format_version": 1, "name": "harbour_cam", "map": {"file": "map.ply"}, "images": [{"image": "a.png",)"
+      R"( "split": "harbour", "intrinsics": {"fx": 100, "fy": 100, "cx": 63.5, "cy": 35.5, "width": 128,)"
+      R"( "height": 72}, "T_cam_world": )" +
+      pose + "}]}";
+  s.push_back({"foreign_intersection.json", text_bytes(foreign)});
+  s.push_back(
+      {"foreign_dataset.json",
+       text_bytes(
+           R"({"format_version": 1, "intersections": [{"name": "harbour_cam"}], "splits": {"harbour": ["harbour_cam"]}})")});
+  s.push_back(
+      {"broken_foreign_depth.json", replaced(text_bytes(foreign), "\"split\"", "\"depth\": 5, \"split\""), false});
   return s;
 }
 

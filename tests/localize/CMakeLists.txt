@@ -1,8 +1,9 @@
 # The localization path: ground-truth-free ranking and pose, eval's numbers, the localize JSON,
-# and a tiny trained network recovering a known pose (fixture: localize_fixture.cpp).
+# a tiny trained network recovering a known pose (fixture: localize_fixture.cpp), and a dataset
+# written as another tool would (own names, x y z maps, no depth, no tiles) through eval.
 trafficloc_add_test(test_localize
   SOURCES localize_fixture.cpp test_ground_truth_free.cpp test_eval_summary.cpp test_localize_json.cpp
-          test_trained_tiny.cpp ${PROJECT_SOURCE_DIR}/tests/train/train_fixture.cpp
+          test_trained_tiny.cpp test_foreign_dataset.cpp ${PROJECT_SOURCE_DIR}/tests/train/train_fixture.cpp
           ${PROJECT_SOURCE_DIR}/apps/localize_report.cpp
   LIBS trafficloc::localize trafficloc::train trafficloc::sim trafficloc::cpu nlohmann_json::nlohmann_json
   LABELS localize)

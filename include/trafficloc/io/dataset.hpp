@@ -1,5 +1,5 @@
 #pragma once
-// Reading a generated dataset: the index, each intersection's record, map, images and depth.
+// Reading a dataset (generated or from another tool): the index, each intersection's record, map, images and depth.
 #include <string>
 #include <vector>
 
@@ -10,11 +10,13 @@
 
 namespace trafficloc::io {
 
-// The capture split of the images an evaluation split uses: "train" -> train, "T1-T7" and
-// "T10" -> test, "T1-T7_hard" -> test_hard. Throws trafficloc::Error for other names.
+// The capture split of the images an evaluation split uses. The generator's names map to its
+// capture splits: "train" -> train, "T1-T7" and "T10" -> test, "T1-T7_hard" -> test_hard; any
+// other name is its own capture split (the images whose `split` is that name), as datasets
+// made by other tools use it. Throws trafficloc::Error for an empty name.
 std::string capture_split_of(const std::string& evaluation_split);
 
-// Indices of the record's images of one capture split (train, test or test_hard), ascending.
+// Indices of the record's images of one capture split (any non-empty name), ascending.
 std::vector<std::size_t> images_of_split(const IntersectionRecord& record, const std::string& capture_split);
 
 class Dataset {

@@ -15,9 +15,9 @@ struct ImageResult;
 
 struct EvalOptions {
   std::string data;
-  std::string split;            // T1-T7, T1-T7_hard, T10, val (held-out train images) or another split of the index
-  bool gt_focal = true;         // false: the focal is estimated
-  int every = 1;                // every K-th image of the split
+  std::string split;     // T1-T7, T1-T7_hard, T10, val (held-out train images) or any other split of the index
+  bool gt_focal = true;  // false: the focal is estimated
+  int every = 1;         // every K-th image of the split
   int validation_every_groups = 8;  // "val": train images whose capture group is a multiple of this
   LocalizeOptions localize;
   std::function<void(int done, int total)> progress;
@@ -31,7 +31,7 @@ struct ImageResult {
   std::optional<PoseErrors> errors;  // nullopt: no pose
   std::string verdict;
   int inliers = 0, matches = 0;
-  std::vector<int> tiles;            // the tiles used
+  std::vector<int> tiles;  // the tiles used
   double focal = 0, focal_gt = 0;
   StageTimes times;
 };
@@ -51,9 +51,17 @@ struct EvalResult {
 };
 
 // The intersections and image indices of a split (any split name the dataset lists; "val" is
-// the held-out images of the train intersections).
-std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const std::string& data, const std::string& split,
-                                                                          int every, int validation_every_groups = 8);
+// the held-out images of the train intersections). A split's images are those whose `split` is
+// io::capture_split_of(split). Throws trafficloc::Error, naming the split, when the dataset does
+// not list it or none of its intersections has such an image.
+std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const std::string& data,
+                                                                           const std::string& split, int every,
+                                                                           int validation_every_groups = 8);
+
+// The splits `eval --split requested` evaluates: {requested} for a named split; for "all" every
+// split the dataset lists except "train", in name order (a generated dataset: T1-T7,
+// T1-T7_hard, T10). Throws trafficloc::Error when "all" finds none.
+std::vector<std::string> evaluation_splits_of(const std::string& data, const std::string& requested);
 
 EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& options);
 
