@@ -34,7 +34,7 @@ int run_eval(const Args& args) {
       "runtime per image, and how well the verdict flags failures. 'val' is the held-out images of the train\n"
       "intersections (for choosing models; the test splits are for reporting).",
       with_options({{"data", "dataset folder", true, ""},
-       {"split", "T1-T7, T1-T7_hard, T10, val, all (the three test splits) or another split of the dataset", true, "all"},
+       {"split", "T1-T7, T1-T7_hard, T10, val, all (every split but train) or another split of the dataset", true, "all"},
        {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
        choice_option("focal", "gt (the images' intrinsics) or estimated", "gt", {"gt", "estimated"}),
        integer_option("every", "evaluate every K-th image", "1", 1),
@@ -53,9 +53,8 @@ int run_eval(const Args& args) {
   if (!out.empty() && fs::exists(out) && !fs::is_directory(out)) throw UsageError("--out " + out + " is not a folder");
   if (!out.empty() && fs::exists(out) && !fs::is_empty(out) && !p.has("force"))
     throw UsageError("--out " + out + " exists and is not empty (use --force to write into it)");
-  std::vector<std::string> splits;
-  if (p.get("split") == "all") splits = {"T1-T7", "T1-T7_hard", "T10"};
-  else splits = {p.get("split")};
+  // all: every split of the dataset but train (T1-T7, T1-T7_hard, T10 for generated ones).
+  const std::vector<std::string> splits = localize::evaluation_splits_of(p.get("data"), p.get("split"));
 
   for (const std::string& split : splits) localize::split_images(p.get("data"), split, every);  // fail early
   auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
