@@ -118,51 +118,38 @@ std::vector<Workload> workloads() {
       {"fusion_fwd", "fusion block fwd (self+cross both ways, C 256, 576 + 512 tokens)", block, 0, fusion(false)});
   w.push_back({"fusion_fwd_bwd", "fusion block fwd + bwd", 3 * block, 0, fusion(true)});
   const int64_t H = 144, W = 256;
-  w.push_back({"conv2d_3x3", "conv2d 3x3 64->64 at 144x256 (im2col + GEMM; Vulkan GPUs: implicit GEMM)",
-               2.0 * 64 * 64 * 9 * H * W, 0, [](Backend& be) {
-                 auto x = random_tensor(be, {1, 64, H, W}, 7), wt = random_tensor(be, {64, 64, 3, 3}, 8),
-                      b = random_tensor(be, {64}, 9);
-                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
-                   NoGradGuard ng;
-                   return conv2d(x, wt, b, 1, 1);
-                 });
-               }});
-  w.push_back({"depthwise_3x3", "depthwise 3x3 at 144x256x96", 0, 2.0 * 96 * H * W * 4, [](Backend& be) {
-                 auto x = random_tensor(be, {1, 96, H, W}, 10), wt = random_tensor(be, {96, 1, 3, 3}, 11),
-                      b = random_tensor(be, {96}, 12);
-                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
-                   NoGradGuard ng;
-                   return depthwise_conv2d(x, wt, b, 1, 1);
-                 });
-               }});
-  w.push_back({"conv2d_3x3_bwd", "its backward (input and weight gradients)", 2 * 2.0 * 64 * 64 * 9 * H * W, 0,
-               [](Backend& be) {
-                 auto x = random_tensor(be, {1, 64, H, W}, 7, true), wt = random_tensor(be, {64, 64, 3, 3}, 8, true),
-                      b = random_tensor(be, {64}, 9, true);
-                 auto g = random_tensor(be, {1, 64, H, W}, 15);
-                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>& mark) {
-                   for (Tensor t : {x, wt, b}) t.zero_grad();
-                   Tensor y = conv2d(x, wt, b, 1, 1);
-                   y.backend().finish();
-                   mark();
-                   backward(y, g);
-                   return wt.grad();
-                 });
-               }});
+  // conv2d 3x3 64 -> 64 or depthwise 3x3 over 96 channels at 144x256: the forward, or the
+  // backward (timed from mark(), after its forward) returning a gradient to compare.
+  auto conv = [](bool depthwise, bool timed_backward) {
+    return [depthwise, timed_backward](Backend& be) {
+      const int64_t C = depthwise ? 96 : 64;
+      const uint32_t seed = depthwise ? 10 : 7;
+      auto x = random_tensor(be, {1, C, H, W}, seed, timed_backward);
+      auto wt = random_tensor(be, {C, depthwise ? 1 : C, 3, 3}, seed + 1, timed_backward);
+      auto b = random_tensor(be, {C}, seed + 2, timed_backward);
+      auto g = random_tensor(be, {1, C, H, W}, depthwise ? 16 : 15);
+      auto apply = [=] { return depthwise ? depthwise_conv2d(x, wt, b, 1, 1) : conv2d(x, wt, b, 1, 1); };
+      return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>& mark) {
+        if (!timed_backward) {
+          NoGradGuard ng;
+          return apply();
+        }
+        for (Tensor t : {x, wt, b}) t.zero_grad();
+        Tensor y = apply();
+        y.backend().finish();
+        mark();
+        backward(y, g);
+        return depthwise ? x.grad() : wt.grad();
+      });
+    };
+  };
+  const double conv_flops = 2.0 * 64 * 64 * 9 * H * W, depthwise_bytes = 2.0 * 96 * H * W * 4;
+  w.push_back({"conv2d_3x3", "conv2d 3x3 64->64 at 144x256 (im2col + GEMM; Vulkan GPUs: implicit GEMM)", conv_flops, 0,
+               conv(false, false)});
+  w.push_back({"depthwise_3x3", "depthwise 3x3 at 144x256x96", 0, depthwise_bytes, conv(true, false)});
+  w.push_back({"conv2d_3x3_bwd", "its backward (input and weight gradients)", 2 * conv_flops, 0, conv(false, true)});
   w.push_back(
-      {"depthwise_3x3_bwd", "its backward (input and weight gradients)", 0, 2 * 2.0 * 96 * H * W * 4, [](Backend& be) {
-         auto x = random_tensor(be, {1, 96, H, W}, 10, true), wt = random_tensor(be, {96, 1, 3, 3}, 11, true),
-              b = random_tensor(be, {96}, 12, true);
-         auto g = random_tensor(be, {1, 96, H, W}, 16);
-         return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>& mark) {
-           for (Tensor t : {x, wt, b}) t.zero_grad();
-           Tensor y = depthwise_conv2d(x, wt, b, 1, 1);
-           y.backend().finish();
-           mark();
-           backward(y, g);
-           return x.grad();
-         });
-       }});
+      {"depthwise_3x3_bwd", "its backward (input and weight gradients)", 0, 2 * depthwise_bytes, conv(true, true)});
   w.push_back({"cosine_window_argmax", "cosine sim 512 x (18x32x256) + window soft-argmax r=2",
                2.0 * 512 * 18 * 32 * 256, 0, [](Backend& be) {
                  auto v = random_tensor(be, {512, 256}, 13), f = random_tensor(be, {256, 18, 32}, 14);

@@ -18,26 +18,29 @@ std::vector<bool> tiles_for_final_solve(const std::vector<TileMatches>& tiles,
   for (std::size_t t = 0; t < tiles.size(); ++t) take[t] = per_tile[t].ok();
   if (rule == FinalSolve::all_tiles) return take;
   // The leader: most matches of all tiles within the threshold; ties to the most own inliers.
+  // Its per-tile reprojection errors are kept for the agreement test below.
   std::size_t lead = tiles.size(), lead_support = 0;
+  std::vector<std::vector<double>> lead_errors;
   for (std::size_t t = 0; t < tiles.size(); ++t) {
     if (!per_tile[t].ok()) continue;
     std::size_t support = 0;
+    std::vector<std::vector<double>> errors(tiles.size());
     for (std::size_t u = 0; u < tiles.size(); ++u) {
-      const auto e = reprojection_errors(tiles[u].pixels, tiles[u].points, K, per_tile[t].T_cam_world);
-      for (double v : e) support += v < threshold;
+      errors[u] = reprojection_errors(tiles[u].pixels, tiles[u].points, K, per_tile[t].T_cam_world);
+      for (double v : errors[u]) support += v < threshold;
     }
     if (lead == tiles.size() || support > lead_support ||
         (support == lead_support && per_tile[t].inlier_count() > per_tile[lead].inlier_count())) {
       lead = t;
       lead_support = support;
+      lead_errors = std::move(errors);
     }
   }
   if (lead == tiles.size()) return take;  // no tile has a pose
   for (std::size_t t = 0; t < tiles.size(); ++t) {
     if (!take[t] || t == lead) continue;
-    const auto e = reprojection_errors(tiles[t].pixels, tiles[t].points, K, per_tile[lead].T_cam_world);
     std::size_t agree = 0;
-    for (auto i : per_tile[t].inliers) agree += e[i] < threshold;
+    for (auto i : per_tile[t].inliers) agree += lead_errors[t][i] < threshold;
     take[t] = 2 * agree >= per_tile[t].inliers.size();
   }
   return take;
