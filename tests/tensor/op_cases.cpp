@@ -105,6 +105,14 @@ std::vector<OpCase> op_cases() {
                [](const Ts& x) { return Ts{depthwise_conv2d(x[0], x[1], x[2], 1, 1)}; }});
   c.push_back({"depthwise_stride2", {{1, 2, 7, 5}, {2, 1, 3, 3}},
                [](const Ts& x) { return Ts{depthwise_conv2d(x[0], x[1], Tensor(), 2, 1)}; }});
+  // 5x5 taps (MobileNetV3's), output widths that are not a multiple of the shader's column block,
+  // and a stride as large as the kernel (no rows shared between output rows).
+  c.push_back({"depthwise_5x5_pad2", {{1, 2, 6, 9}, {2, 1, 5, 5}, {2}},
+               [](const Ts& x) { return Ts{depthwise_conv2d(x[0], x[1], x[2], 1, 2)}; }});
+  c.push_back({"depthwise_5x5_stride2", {{1, 2, 9, 13}, {2, 1, 5, 5}},
+               [](const Ts& x) { return Ts{depthwise_conv2d(x[0], x[1], Tensor(), 2, 2)}; }});
+  c.push_back({"depthwise_stride3", {{1, 2, 7, 11}, {2, 1, 2, 2}},
+               [](const Ts& x) { return Ts{depthwise_conv2d(x[0], x[1], Tensor(), 3, 0)}; }});
   c.push_back({"max_pool2x2", {{2, 3, 5, 6}}, [](const Ts& x) { return Ts{max_pool2x2(x[0])}; }});
   c.push_back({"global_avg_pool", {{2, 3, 4, 5}}, [](const Ts& x) { return Ts{global_avg_pool(x[0])}; }});
   c.push_back({"upsample_bilinear2x", {{2, 2, 3, 4}}, [](const Ts& x) { return Ts{upsample_bilinear2x(x[0])}; }});

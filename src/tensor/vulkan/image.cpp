@@ -89,12 +89,17 @@ void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tenso
   const Tensor& bias = b.defined() ? b : w;
   struct { GeomPush g; uint32_t x_off, w_off, b_off, y_off, has_bias; } p{
       geom(g), off(x), off(w), off(bias), off(y), b.defined() ? 1u : 0u};
-  const int64_t n = g.N * g.C * g.Wo;
+  // Output columns per invocation. On CPU devices two neighbouring columns share their input
+  // window (lavapipe, depthwise 3x3 at 144x256x96: 20.3 ms with one column and no row reuse,
+  // 10.1 ms with row reuse, 9.1 ms with two columns; 4, 8 and 16 columns were no faster on the
+  // whole encoder). GPUs keep one column per invocation, the most parallelism (not measured).
+  const int64_t columns = context_of(x).device().type == vk::DeviceType::Cpu ? 2 : 1;
+  const int64_t n = g.N * g.C * ((g.Wo + columns - 1) / columns);
   const int64_t groups = (n + 63) / 64;
   const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, 65535));
-  // The kernel size is a specialization constant (taps in registers).
-  dispatch<shaders::nn_depthwise_conv>(x, {u32(g.kh), u32(g.kw)}, {rd(x), rd(w), rd(bias), wr(y)}, p,
-                                       gx, u32((groups + gx - 1) / gx), 1);
+  // Kernel size, stride and columns are specialization constants (taps and window in registers).
+  dispatch<shaders::nn_depthwise_conv>(x, {u32(g.kh), u32(g.kw), u32(g.stride), u32(columns)},
+                                       {rd(x), rd(w), rd(bias), wr(y)}, p, gx, u32((groups + gx - 1) / gx), 1);
 }
 
 void VulkanKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy,
