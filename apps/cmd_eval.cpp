@@ -86,6 +86,8 @@ int run_eval(const Args& args) {
   for (const auto& r : results)
     md += format("| %s | %.0f | %d | %d | %.2f | %.2f |\n", r.summary.split.c_str(), r.mean_runtime_ms,
                  r.verdict.real_failures, r.verdict.flagged, r.verdict.precision(), r.verdict.recall());
+  const std::vector<localize::CameraGroup> cameras = localize::camera_groups(results);
+  md += "\nBy camera height and pitch:\n\n" + localize::camera_groups_markdown(cameras);
   const localize::LocalizeOptions lo = localize_options_from(p);
   const std::string settings = format("top-tiles %d, frustum-threshold %g, min-groups %d, reprojection-threshold %g, sampling %s, final-solve %s",
                                       lo.top_tiles, lo.frustum_threshold, lo.min_groups, lo.reprojection_threshold,
@@ -101,8 +103,15 @@ int run_eval(const Args& args) {
       extra.push_back({{"split", r.summary.split}, {"runtime_ms", r.mean_runtime_ms},
                        {"verdict", {{"real_failures", r.verdict.real_failures}, {"flagged", r.verdict.flagged},
                                     {"precision", r.verdict.precision()}, {"recall", r.verdict.recall()}}}});
+    nlohmann::json camera_rows = nlohmann::json::array();
+    for (const auto& g : cameras)
+      camera_rows.push_back({{"split", g.summary.split}, {"camera_height_m", g.height_m}, {"camera_pitch_deg", g.pitch_deg},
+                             {"images", g.summary.images}, {"registration_recall", g.summary.registration_recall},
+                             {"no_pose", g.summary.failures}, {"median_rre_euler_deg", g.summary.rre_euler_deg.median},
+                             {"median_rte_m", g.summary.rte_m.median}});
     write_text(outputs.staged(fs::path(out) / "results.json"),
-               nlohmann::json{{"model", model_path}, {"focal", focal}, {"every", every}, {"localize", settings}, {"table", j}, {"splits", extra}}.dump(2) +
+               nlohmann::json{{"model", model_path}, {"focal", focal}, {"every", every}, {"localize", settings},
+                              {"table", j}, {"splits", extra}, {"cameras", camera_rows}}.dump(2) +
                    "\n");
     for (const auto& r : results)
       localize::write_image_csv(outputs.staged(fs::path(out) / ("images_" + r.summary.split + ".csv")), r.images);

@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
 #include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/io/dataset.hpp"
@@ -98,6 +101,8 @@ EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
         if (t.used) ires.tiles.push_back(t.tile);
       ires.focal = loc.pose.focal;
       ires.focal_gt = ir.K.fx;
+      ires.camera_height_m = ir.height;
+      ires.camera_pitch_deg = ir.pitch_deg;
       ires.times = loc.times;
       runtime += loc.times.total_ms;
       const bool failure = !ires.errors || ires.errors->rre_euler_deg > 10 || ires.errors->rte_m > 5;
@@ -116,11 +121,38 @@ EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
   return r;
 }
 
+std::vector<CameraGroup> camera_groups(const std::vector<EvalResult>& results, const RecallThresholds& thresholds) {
+  std::vector<CameraGroup> out;
+  for (const EvalResult& r : results) {
+    // Keyed to 0.01 m / 0.01 deg: the protocol's heights and pitches, or a foreign dataset's.
+    std::map<std::pair<long, long>, std::vector<std::optional<PoseErrors>>> by_camera;
+    for (const ImageResult& im : r.images)
+      by_camera[{std::lround(im.camera_height_m * 100), std::lround(im.camera_pitch_deg * 100)}].push_back(im.errors);
+    for (const auto& [key, errors] : by_camera)
+      out.push_back({double(key.first) / 100, double(key.second) / 100, summarise_split(r.summary.split, errors, thresholds)});
+  }
+  return out;
+}
+
+std::string camera_groups_markdown(const std::vector<CameraGroup>& groups) {
+  std::ostringstream md;
+  md << "| split | camera height (m) | pitch (deg) | images | RR (%) | no pose | median RRE euler (deg) | median RTE (m) |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  char line[256];
+  for (const CameraGroup& g : groups) {
+    const SplitSummary& s = g.summary;
+    std::snprintf(line, sizeof line, "| %s | %.2f | %.1f | %d | %.1f | %d | %.2f | %.2f |\n", s.split.c_str(), g.height_m,
+                  g.pitch_deg, s.images, 100 * s.registration_recall, s.failures, s.rre_euler_deg.median, s.rte_m.median);
+    md << line;
+  }
+  return md.str();
+}
+
 void write_image_csv(const std::string& path, const std::vector<ImageResult>& images) {
   std::ofstream f(path);
   TL_CHECK(f, "cannot write " << path);
   f << "intersection,image,ok,rre_euler_deg,rre_geodesic_deg,rte_m,centre_error_m,verdict,inliers,matches,tiles,focal,"
-       "focal_gt,image_encoder_ms,tiles_ms,pose_ms,total_ms\n";
+       "focal_gt,image_encoder_ms,tiles_ms,pose_ms,total_ms,camera_height_m,camera_pitch_deg\n";
   for (const ImageResult& r : images) {
     f << r.intersection << ',' << r.image << ',' << (r.errors ? 1 : 0) << ',';
     if (r.errors)
@@ -131,7 +163,7 @@ void write_image_csv(const std::string& path, const std::vector<ImageResult>& im
     f << r.verdict << ',' << r.inliers << ',' << r.matches << ',';
     for (std::size_t i = 0; i < r.tiles.size(); ++i) f << (i ? " " : "") << r.tiles[i];
     f << ',' << r.focal << ',' << r.focal_gt << ',' << r.times.image_encoder_ms << ',' << r.times.tiles_ms << ','
-      << r.times.pose_ms << ',' << r.times.total_ms << '\n';
+      << r.times.pose_ms << ',' << r.times.total_ms << ',' << r.camera_height_m << ',' << r.camera_pitch_deg << '\n';
   }
   TL_CHECK(f.good(), "cannot write " << path);
 }

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -158,6 +159,55 @@ TEST(localize, EvalOfRealImagesMatchesItsPerImageResults) {
   }
   EXPECT_FALSE(std::getline(in, line)) << "more rows than images";
   fs::remove(csv);
+
+  // Every image lands in the camera group of its record's height and pitch.
+  int grouped = 0;
+  for (const CameraGroup& g : camera_groups({r})) {
+    grouped += g.summary.images;
+    int expected = 0;
+    for (const ImageResult& im : r.images)
+      expected += std::abs(im.camera_height_m - g.height_m) < 0.005 && std::abs(im.camera_pitch_deg - g.pitch_deg) < 0.005;
+    EXPECT_EQ(g.summary.images, expected) << g.height_m << " m, " << g.pitch_deg << " deg";
+  }
+  EXPECT_EQ(grouped, int(r.images.size()));
+}
+
+TEST(localize, CameraGroupsSplitTheResultsByHeightAndPitch) {
+  auto image = [](double height, double pitch, std::optional<PoseErrors> e) {
+    ImageResult im;
+    im.camera_height_m = height;
+    im.camera_pitch_deg = pitch;
+    im.errors = e;
+    return im;
+  };
+  EvalResult a;
+  a.summary.split = "T1-T7";
+  a.images = {image(6.5, 15, PoseErrors{1, 1, 0.5, 0.5}), image(7.5, 30, PoseErrors{20, 15, 1, 1}),
+              image(6.5, 15, std::nullopt), image(6.5, 15.0000001, PoseErrors{2, 2, 1.5, 1.5}),
+              image(7.5, 30, PoseErrors{3, 3, 4.0, 4.0})};
+  EvalResult b;
+  b.summary.split = "T10";
+  b.images = {image(6.5, 20, PoseErrors{30, 30, 9, 9})};
+  const std::vector<CameraGroup> g = camera_groups({a, b});
+  ASSERT_EQ(g.size(), 3u);
+  // T1-T7 at 6.5 m, 15 deg: 3 images, two registered, one without a pose, median RTE of (0.5, 1.5).
+  EXPECT_EQ(g[0].summary.split, "T1-T7");
+  EXPECT_DOUBLE_EQ(g[0].height_m, 6.5);
+  EXPECT_DOUBLE_EQ(g[0].pitch_deg, 15);
+  EXPECT_EQ(g[0].summary.images, 3);
+  EXPECT_EQ(g[0].summary.failures, 1);
+  EXPECT_DOUBLE_EQ(g[0].summary.registration_recall, 2.0 / 3.0);
+  EXPECT_DOUBLE_EQ(g[0].summary.rte_m.median, 1.0);
+  // 7.5 m, 30 deg: the 20 deg rotation error does not register.
+  EXPECT_DOUBLE_EQ(g[1].height_m, 7.5);
+  EXPECT_EQ(g[1].summary.images, 2);
+  EXPECT_DOUBLE_EQ(g[1].summary.registration_recall, 0.5);
+  EXPECT_DOUBLE_EQ(g[1].summary.rte_m.median, 2.5);
+  EXPECT_EQ(g[2].summary.split, "T10");
+  EXPECT_DOUBLE_EQ(g[2].summary.registration_recall, 0.0);
+  const std::string md = camera_groups_markdown(g);
+  EXPECT_NE(md.find("| T1-T7 | 6.50 | 15.0 | 3 | 66.7 | 1 | 1.50 | 1.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| T10 | 6.50 | 20.0 | 1 | 0.0 | 0 | 30.00 | 9.00 |"), std::string::npos) << md;
 }
 
 }  // namespace

@@ -33,6 +33,7 @@ struct ImageResult {
   int inliers = 0, matches = 0;
   std::vector<int> tiles;  // the tiles used
   double focal = 0, focal_gt = 0;
+  double camera_height_m = 0, camera_pitch_deg = 0;  // of the ground-truth camera
   StageTimes times;
 };
 
@@ -64,6 +65,15 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const
 std::vector<std::string> evaluation_splits_of(const std::string& data, const std::string& requested);
 
 EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& options);
+
+// Which cameras register: the summary of each camera height and pitch of each split (images,
+// RR, images without a pose, medians), as a markdown table.
+struct CameraGroup {
+  double height_m = 0, pitch_deg = 0;
+  SplitSummary summary;  // summary.split: the split's name
+};
+std::vector<CameraGroup> camera_groups(const std::vector<EvalResult>& results, const RecallThresholds& thresholds = {});
+std::string camera_groups_markdown(const std::vector<CameraGroup>& groups);
 
 // Per-image CSV and a CDF plot (RRE and RTE) of one or more splits.
 void write_image_csv(const std::string& path, const std::vector<ImageResult>& images);
