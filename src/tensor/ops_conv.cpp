@@ -54,7 +54,11 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
   check_bias(x, bias, Cout, "conv2d");
   Tensor y = empty_like(x, {g.N, Cout, g.Ho, g.Wo}, x.dtype());
   if (y.numel() == 0) return y;
-  auto im2col = [x, g, K, P] {
+  // A 1x1 convolution with stride 1 and no padding is a GEMM on the input itself: its im2col
+  // matrix is x viewed as (N, C, H * W), so neither pass copies it (most of MobileNetV3's convs).
+  const bool pointwise = g.kh == 1 && g.kw == 1 && stride == 1 && padding == 0;
+  auto im2col = [x, g, K, P, pointwise] {
+    if (pointwise) return x.detach().view({g.N, K, P});
     Tensor cols = empty_like(x, {g.N, K, P}, x.dtype());
     kernels_for(x).im2col(x, cols, g);
     return cols;
@@ -71,17 +75,20 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
     gemm(d, w, cols, y, bias);
   }
   if (should_record({&x, &w, &bias})) {
-    record("conv2d", {x, w, bias}, {&y}, [x, w, bias, cols, im2col, g, Cout, K, P](const std::vector<Tensor>& gr) {
+    record("conv2d", {x, w, bias}, {&y}, [x, w, bias, cols, im2col, g, Cout, K, P, pointwise](const std::vector<Tensor>& gr) {
       const Tensor& gy = gr[0];
       Tensor gx, gw, gb;
       if (x.requires_grad()) {
-        Tensor dcols = empty_like(x, {g.N, K, P}, x.dtype());
+        if (pointwise) gx = empty_like(x);
+        Tensor dcols = pointwise ? gx.view({g.N, K, P}) : empty_like(x, {g.N, K, P}, x.dtype());
         GemmDesc d;  // dcols_n = W^T dY_n
         d.M = K; d.N = P; d.K = Cout; d.trans_a = true;
         d.batch = g.N; d.stride_a = 0; d.stride_b = Cout * P; d.stride_c = K * P;
         gemm(d, w, gy, dcols);
-        gx = empty_like(x);
-        kernels_for(x).col2im(dcols, gx, g);
+        if (!pointwise) {
+          gx = empty_like(x);
+          kernels_for(x).col2im(dcols, gx, g);
+        }
       }
       if (w.requires_grad()) {
         const Tensor c = cols.defined() ? cols : im2col();

@@ -101,6 +101,11 @@ std::vector<OpCase> op_cases() {
   // More output channels and pixels than one implicit-GEMM tile, K = 45 (not a multiple of 4).
   c.push_back({"conv2d_tiles", {{2, 5, 13, 11}, {20, 5, 3, 3}},
                [](const Ts& x) { return Ts{conv2d(x[0], x[1], Tensor(), 1, 1)}; }});
+  // 1x1, stride 1, no padding: the GEMM runs on the input itself (no im2col copy, no col2im).
+  c.push_back({"conv2d_pointwise", {{2, 5, 4, 3}, {6, 5, 1, 1}, {6}},
+               [](const Ts& x) { return Ts{conv2d(x[0], x[1], x[2], 1, 0)}; }});
+  c.push_back({"conv2d_pointwise_stride2", {{1, 3, 5, 4}, {2, 3, 1, 1}},
+               [](const Ts& x) { return Ts{conv2d(x[0], x[1], Tensor(), 2, 0)}; }});
   c.push_back({"depthwise_pad1", {{2, 3, 7, 6}, {3, 1, 3, 3}, {3}},
                [](const Ts& x) { return Ts{depthwise_conv2d(x[0], x[1], x[2], 1, 1)}; }});
   c.push_back({"depthwise_stride2", {{1, 2, 7, 5}, {2, 1, 3, 3}},
