@@ -18,6 +18,9 @@ layout(local_size_x_id = 0, local_size_y = 1, local_size_z = 1) in;
 layout(constant_id = 1) const int TM = 8;
 layout(constant_id = 2) const int TN4 = 4;
 layout(constant_id = 3) const int KU = 1;  // k4 steps per loop iteration
+// Multiplies the activation's output (GemmDesc::act_scale: TF.js's hard swish constant); a
+// specialization constant, so the usual 1 costs nothing.
+layout(constant_id = 4) const float ACT_SCALE = 1.0;
 
 layout(set = 0, binding = 2) buffer COut { float C[]; };
 layout(set = 0, binding = 3) readonly buffer BiasIn { float bias[]; };
@@ -29,15 +32,16 @@ layout(push_constant) uniform Params {
   int strideA4, strideB4, strideC, strideBias;
   float alpha, beta;
   int bias_mode;  // 0 none, 1 per row, 2 per column
-  int act;        // 0 none, 1 ReLU, 2 GELU (tanh)
+  int act;        // 0 none, 1 ReLU, 2 GELU (tanh), 3 hard swish
 #ifdef GEMM_EXTRA_PARAMS
   GEMM_EXTRA_PARAMS
 #endif
 } p;
 
 float activate(float x) {
-  if (p.act == 1) return max(x, 0.0);
-  if (p.act == 2) return 0.5 * x * (1.0 + tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
+  if (p.act == 1) return ACT_SCALE * max(x, 0.0);
+  if (p.act == 2) return ACT_SCALE * 0.5 * x * (1.0 + tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
+  if (p.act == 3) return ACT_SCALE * (x * clamp(x + 3.0, 0.0, 6.0) / 6.0);
   return x;
 }
 

@@ -5,13 +5,15 @@
 // neighbouring output columns of one plane (OC = 2 on CPU devices, 1 on GPUs), walking down the
 // output rows with a rolling window of KH input rows: each step loads only the S new rows, so an
 // output costs ((OC - 1) * S + KW) * S / OC loads instead of KH * KW (2 instead of 9 for 3x3,
-// stride 1, OC = 2). has_bias = 0: no bias.
+// stride 1, OC = 2). has_bias = 0: no bias. ACT: the activation applied before the store.
 #include "nn_common.glsl"
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint KH = 3;
 layout(constant_id = 1) const uint KW = 3;
 layout(constant_id = 2) const uint S = 1;
 layout(constant_id = 3) const uint OC = 4;
+layout(constant_id = 4) const uint ACT = 0;  // Activation: 0 none, 1 ReLU, 3 hard swish
+layout(constant_id = 5) const float ACT_SCALE = 1.0;  // multiplies the activation's output
 const uint IW = (OC - 1u) * S + KW;  // input columns one invocation reads
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) readonly buffer Wt { REAL w[]; };
@@ -62,6 +64,8 @@ void main() {
       float acc = b0;
       for (uint i = 0u; i < KH; ++i)
         for (uint j = 0u; j < KW; ++j) acc += wt[i * KW + j] * win[i][k * S + j];
+      if (ACT == 1u) acc = ACT_SCALE * max(acc, 0.0);
+      if (ACT == 3u) acc = ACT_SCALE * (acc * clamp(acc + 3.0, 0.0, 6.0) / 6.0);
       if (ox0 + k < p.Wo) y[yb + oy * p.Wo + k] = STORE(acc);
     }
   }

@@ -131,7 +131,7 @@ BackboneFeatures MobileNetV3Backbone::forward(const Tensor& image) const {
            "MobileNetV3Backbone: the image must be (N, 3, H, W) with H and W multiples of 32, got "
                << to_string(image.shape()));
   BackboneFeatures f;
-  Tensor x = stem_act((*stem)(image));
+  Tensor x = (*stem)(image, stem_act);
   Tensor tap4, tap8;
   for (std::size_t i = 0; i < blocks.size(); ++i) {
     Tensor expanded;
@@ -141,7 +141,7 @@ BackboneFeatures MobileNetV3Backbone::forward(const Tensor& image) const {
     if (int(i) == out8_) f.stride8 = x;
     if (int(i) == out16_) f.stride16 = x;
   }
-  f.stride32 = last_act((*last)(x));
+  f.stride32 = (*last)(x, last_act);
   f.stride4 = (*head)(tap4, tap8, f.stride16, f.stride32);
   return f;
 }

@@ -98,7 +98,7 @@ TfConv::TfConv(const nn::Scope& s, const TfjsGraph& graph, const TfjsNode& node,
   }
 }
 
-Tensor TfConv::operator()(const Tensor& x) const {
+Tensor TfConv::operator()(const Tensor& x, const TfHardSwish& then) const {
   TL_CHECK(x.rank() == 4 && x.dim(1) == in_channels,
            "layer '" << path() << "': expected (N, " << in_channels << ", H, W), got " << to_string(x.shape()));
   Tensor in = x;
@@ -112,8 +112,17 @@ Tensor TfConv::operator()(const Tensor& x) const {
     if (t != pad || b != pad || l != pad || r != pad)
       in = pad2d(x, int(t - pad), int(b - pad), int(l - pad), int(r - pad));
   }
-  Tensor y = depthwise ? depthwise_conv2d(in, weight, bias, stride, int(pad)) : conv2d(in, weight, bias, stride, int(pad));
-  return fused_relu ? relu(y) : y;
+  // The fused Relu, or else the hard swish that follows in the graph, runs inside the
+  // convolution (its epilogue) instead of as a pass of its own over the output.
+  Activation act = fused_relu ? Activation::ReLU : Activation::None;
+  float act_scale = 1.f;
+  if (then.on && !fused_relu) {
+    act = Activation::HardSwish;
+    act_scale = then.factor;
+  }
+  Tensor y = depthwise ? depthwise_conv2d(in, weight, bias, stride, int(pad), act, act_scale)
+                       : conv2d(in, weight, bias, stride, int(pad), act, act_scale);
+  return then.on && fused_relu ? then(y) : y;
 }
 
 TfHardSwish TfHardSwish::find(const TfjsGraph& graph, const std::string& prefix) {
@@ -190,9 +199,9 @@ InvertedResidual::InvertedResidual(const nn::Scope& s, const TfjsGraph& graph, c
 }
 
 Tensor InvertedResidual::operator()(const Tensor& x, Tensor* expanded) const {
-  Tensor h = expand ? expand_act((*expand)(x)) : x;
+  Tensor h = expand ? (*expand)(x, expand_act) : x;
   if (expanded) *expanded = h;
-  h = depthwise_act((*depthwise)(h));
+  h = (*depthwise)(h, depthwise_act);
   if (se) h = (*se)(h);
   h = (*project)(h);
   return residual ? add(h, x) : h;

@@ -57,6 +57,7 @@ const char* to_string(Activation a) {
     case Activation::None: return "none";
     case Activation::ReLU: return "relu";
     case Activation::GELU: return "gelu";
+    case Activation::HardSwish: return "hard_swish";
   }
   return "?";
 }

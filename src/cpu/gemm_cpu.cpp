@@ -1,6 +1,7 @@
 // GEMM on the CPU with Eigen: each product (or each block of rows or columns of a big one) is
 // one single-threaded Eigen product with its bias and activation epilogue; parallel_for spreads
 // the blocks or the batch over the threads.
+#include <algorithm>
 #include <Eigen/Core>
 #include <cmath>
 
@@ -63,6 +64,9 @@ void one_product(const GemmDesc& d, const float* a, const float* b, float* c, co
         v = v > 0.f ? v : 0.f;
       else if (d.act == Activation::GELU)
         v = gelu_tanh(v);
+      else if (d.act == Activation::HardSwish)
+        v = v * std::clamp(v + 3.f, 0.f, 6.f) / 6.f;
+      if (d.act != Activation::None) v *= d.act_scale;
       row[n] = v;
     }
   }

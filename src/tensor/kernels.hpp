@@ -28,6 +28,10 @@ class Kernels {
  public:
   struct ConvGeom {
     int64_t N, C, H, W, kh, kw, stride, pad, Ho, Wo;
+    // Applied to the output by the forward kernels (conv2d's GEMM epilogue, depthwise_conv);
+    // None whenever autograd records the op (its backward needs the pre-activation output).
+    Activation act = Activation::None;
+    float act_scale = 1.f;  // multiplies the activation's output
   };
   virtual ~Kernels() = default;
   // One virtual per entry of kernel_list.inc (the kernels' signatures and comments).

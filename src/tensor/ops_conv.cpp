@@ -3,6 +3,7 @@
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/tensor/autograd.hpp"
 #include "trafficloc/tensor/conv.hpp"
+#include "trafficloc/tensor/elementwise.hpp"
 #include "trafficloc/tensor/reduce.hpp"
 #include "trafficloc/tensor/shape_ops.hpp"
 
@@ -41,6 +42,19 @@ void check_bias(const Tensor& x, const Tensor& bias, int64_t channels, const cha
   TL_CHECK(bias.shape() == Shape{channels}, name << ": bias must have shape (" << channels << ")");
 }
 
+// The activation and its scale as ops of their own, after a recorded convolution.
+Tensor activation_op(const Tensor& y, Activation act, float act_scale) {
+  Tensor a;
+  switch (act) {
+    case Activation::None: return y;
+    case Activation::ReLU: a = relu(y); break;
+    case Activation::GELU: a = gelu(y); break;
+    case Activation::HardSwish: a = hard_swish(y); break;
+  }
+  TL_CHECK(a.defined(), "unknown activation " << int(act));
+  return act_scale == 1.f ? a : scale(a, act_scale);
+}
+
 // Gradient of a per-channel bias: dy (N, C, H, W) summed over N, H, W.
 Tensor bias_grad(const Tensor& gy) {
   return sum(sum(gy.view({gy.dim(0), gy.dim(1), gy.dim(2) * gy.dim(3)}), 2), 0);
@@ -48,8 +62,13 @@ Tensor bias_grad(const Tensor& gy) {
 
 }  // namespace
 
-Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, int padding) {
-  const Kernels::ConvGeom g = conv_geometry(x, w, stride, padding, false, "conv2d");
+Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, int padding, Activation act,
+              float act_scale) {
+  if (act != Activation::None && should_record({&x, &w, &bias}))
+    return activation_op(conv2d(x, w, bias, stride, padding), act, act_scale);
+  Kernels::ConvGeom g = conv_geometry(x, w, stride, padding, false, "conv2d");
+  g.act = act;
+  g.act_scale = act_scale;
   const int64_t Cout = w.dim(0), K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
   check_bias(x, bias, Cout, "conv2d");
   Tensor y = empty_like(x, {g.N, Cout, g.Ho, g.Wo}, x.dtype());
@@ -72,6 +91,8 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
     d.M = Cout; d.N = P; d.K = K;
     d.batch = g.N; d.stride_a = 0; d.stride_b = K * P; d.stride_c = Cout * P;
     d.bias = bias.defined() ? BiasMode::PerRow : BiasMode::None;
+    d.act = act;
+    d.act_scale = act_scale;
     gemm(d, w, cols, y, bias);
   }
   if (should_record({&x, &w, &bias})) {
@@ -107,8 +128,14 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
 }
 
 Tensor depthwise_conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride,
-                        int padding) {
-  const Kernels::ConvGeom g = conv_geometry(x, w, stride, padding, true, "depthwise_conv2d");
+                        int padding, Activation act, float act_scale) {
+  TL_CHECK(act == Activation::None || act == Activation::ReLU || act == Activation::HardSwish,
+           "depthwise_conv2d: activation " << to_string(act) << " is not fused (use None, ReLU or HardSwish)");
+  if (act != Activation::None && should_record({&x, &w, &bias}))
+    return activation_op(depthwise_conv2d(x, w, bias, stride, padding), act, act_scale);
+  Kernels::ConvGeom g = conv_geometry(x, w, stride, padding, true, "depthwise_conv2d");
+  g.act = act;
+  g.act_scale = act_scale;
   check_bias(x, bias, g.C, "depthwise_conv2d");
   Tensor y = empty_like(x, {g.N, g.C, g.Ho, g.Wo}, x.dtype());
   if (y.numel() == 0) return y;

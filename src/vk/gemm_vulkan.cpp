@@ -1,5 +1,6 @@
 // GEMM on Vulkan: packs operands that are not already in the kernel's layout, then runs the
 // register-blocked kernel (texel-buffer or storage-buffer loads). See shaders/common/linalg_gemm.glsl.
+#include <bit>
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -147,7 +148,8 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
       {c_base, 0, d.beta != 0.f ? Access::ReadWrite : Access::Write, BindAs::StorageBuffer},
       {bias_base, 0, Access::Read, BindAs::StorageBuffer},
   };
-  const Kernel kernel{texel ? "linalg/gemm_texel" : "linalg/gemm_storage", {tile.lanes, tile.tm, tile.tn4, tile.ku}};
+  const Kernel kernel{texel ? "linalg/gemm_texel" : "linalg/gemm_storage",
+                      {tile.lanes, tile.tm, tile.tn4, tile.ku, std::bit_cast<uint32_t>(d.act_scale)}};
   const uint32_t gx = uint32_t(ceil_div(N4, tile.lanes * tile.tn4)), gy = uint32_t(ceil_div(d.M, tile.tm));
   ctx.dispatch(kernel, bindings, &push, sizeof push, gx, gy, uint32_t(d.batch));
 }

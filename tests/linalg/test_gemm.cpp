@@ -1,5 +1,6 @@
 // GEMM on both backends against a double-precision reference: odd shapes, every transpose
 // combination, leading dimensions, unaligned offsets, batches, alpha/beta, bias and activations.
+#include <algorithm>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,6 +21,7 @@ struct Case {
 double activate(double x, Activation a) {
   if (a == Activation::ReLU) return x > 0 ? x : 0;
   if (a == Activation::GELU) return 0.5 * x * (1 + std::tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
+  if (a == Activation::HardSwish) return x * std::clamp(x + 3.0, 0.0, 6.0) / 6.0;
   return x;
 }
 
@@ -52,7 +54,7 @@ void check_case(Backend& be, const Case& cs, uint32_t seed) {
         double v = d.alpha * s + (d.beta != 0 ? d.beta * double(c[ci]) : 0.0);
         if (d.bias == BiasMode::PerRow) v += bias[size_t(cs.off_bias + bt * d.stride_bias + m)];
         if (d.bias == BiasMode::PerColumn) v += bias[size_t(cs.off_bias + bt * d.stride_bias + n)];
-        ref[ci] = activate(v, d.act);
+        ref[ci] = d.act == Activation::None ? v : double(d.act_scale) * activate(v, d.act);
         bound[ci] = 1e-5 * (std::fabs(d.alpha) * mag + std::fabs(d.beta) + 1.0);
       }
   auto buf = [&](const std::vector<float>& v) {
@@ -125,13 +127,24 @@ TEST_P(GemmTest, PlainShapesAndTransposes) {
 
 TEST_P(GemmTest, AlphaBetaBiasActivations) {
   uint32_t seed = 100;
-  for (Activation act : {Activation::None, Activation::ReLU, Activation::GELU})
+  for (Activation act : {Activation::None, Activation::ReLU, Activation::GELU, Activation::HardSwish})
     for (BiasMode bias : {BiasMode::None, BiasMode::PerRow, BiasMode::PerColumn}) {
       Case c;
       c.d = {.M = 19, .N = 23, .K = 11, .alpha = 0.75f, .beta = act == Activation::ReLU ? 0.f : -0.5f,
              .bias = bias, .act = act};
       check_case(*be_, c, seed++);
     }
+}
+
+TEST_P(GemmTest, ActivationScaleAndHardSwishTails) {
+  // Inputs large enough that hard swish sees both clamps (x < -3, x > 3); the output scale is
+  // TF.js's 6 * fp16(1/6).
+  uint32_t seed = 300;
+  for (Activation act : {Activation::ReLU, Activation::HardSwish}) {
+    Case c;
+    c.d = {.M = 13, .N = 21, .K = 9, .alpha = 4.f, .bias = BiasMode::PerRow, .act = act, .act_scale = 0.999755859375f};
+    check_case(*be_, c, seed++);
+  }
 }
 
 TEST_P(GemmTest, LeadingDimensionsAndUnalignedOffsets) {

@@ -15,12 +15,16 @@ namespace trafficloc::backbone {
 
 using tensor::Tensor;
 
+struct TfHardSwish;
+
 // Conv2D / _FusedConv2D / DepthwiseConv2dNative / FusedDepthwiseConv2dNative with its bias and
 // fused Relu. Checks that the weight takes `in_channels`.
 class TfConv : public nn::Module {
  public:
   TfConv(const nn::Scope& scope, const TfjsGraph& graph, const TfjsNode& node, int64_t in_channels);
   Tensor operator()(const Tensor& x) const;
+  // The convolution followed by the graph's hard swish `then` (when on), computed together.
+  Tensor operator()(const Tensor& x, const TfHardSwish& then) const;
   Tensor weight, bias;  // bias undefined when the node has none
   std::string tf_node;
   int64_t in_channels = 0, out_channels = 0;
@@ -37,6 +41,8 @@ struct TfHardSwish {
   static TfHardSwish find(const TfjsGraph& graph, const std::string& prefix);
   Tensor operator()(const Tensor& x) const;
 };
+
+inline Tensor TfConv::operator()(const Tensor& x) const { return (*this)(x, TfHardSwish{}); }
 
 // Squeeze-excite: x * gate(expand(reduce(mean_hw(x)))) with a hard-sigmoid gate
 // (relu6(v + 3) * c, MobileNetV3) or a sigmoid gate (the CenterNet head).

@@ -8,7 +8,8 @@
 
 namespace trafficloc {
 
-enum class Activation : uint32_t { None = 0, ReLU = 1, GELU = 2 };  // GELU: tanh approximation
+// GELU: tanh approximation; HardSwish: x * relu6(x + 3) / 6 (MobileNetV3).
+enum class Activation : uint32_t { None = 0, ReLU = 1, GELU = 2, HardSwish = 3 };
 enum class BiasMode : uint32_t { None = 0, PerRow = 1, PerColumn = 2 };  // bias[M] or bias[N]
 
 struct GemmDesc {
@@ -17,6 +18,7 @@ struct GemmDesc {
   float alpha = 1.f, beta = 0.f;
   BiasMode bias = BiasMode::None;
   Activation act = Activation::None;
+  float act_scale = 1.f;  // multiplies the activation's output (unused without one)
   // Leading dimensions in elements; 0 means dense (the stored row length).
   int64_t lda = 0, ldb = 0, ldc = 0;
   // Batching: `batch` products, each operand advanced by its stride (elements) per batch.

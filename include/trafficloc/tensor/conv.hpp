@@ -2,17 +2,22 @@
 // Image ops on NCHW tensors, with backward.
 #include <vector>
 
+#include "trafficloc/core/gemm.hpp"
 #include "trafficloc/tensor/tensor.hpp"
 
 namespace trafficloc::tensor {
 
 // x (N,Cin,H,W), weight (Cout,Cin,kh,kw), bias (Cout) or undefined; dilation 1.
-// Lowered to im2col + the backend's GEMM.
+// Lowered to im2col + the backend's GEMM. `act` is applied to the output and then multiplied
+// by `act_scale`: inside the GEMM's epilogue when autograd does not record the op (inference, a
+// frozen backbone), as ops of their own otherwise; the results are the same.
 Tensor conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias, int stride = 1,
-              int padding = 0);
-// x (N,C,H,W), weight (C,1,kh,kw), bias (C) or undefined.
+              int padding = 0, Activation act = Activation::None, float act_scale = 1.f);
+// x (N,C,H,W), weight (C,1,kh,kw), bias (C) or undefined; `act` (None, ReLU or HardSwish) and
+// `act_scale` as for conv2d, inside the kernel when not recorded.
 Tensor depthwise_conv2d(const Tensor& x, const Tensor& weight, const Tensor& bias,
-                        int stride = 1, int padding = 0);
+                        int stride = 1, int padding = 0, Activation act = Activation::None,
+                        float act_scale = 1.f);
 // 2x2 max-pool, stride 2 (odd trailing rows/columns are dropped).
 Tensor max_pool2x2(const Tensor& x);
 // (N,C,H,W) -> (N,C)

@@ -1,5 +1,6 @@
 #include "gemm_f64.hpp"
 
+#include <algorithm>
 #include <Eigen/Core>
 
 #include "host_ptr.hpp"
@@ -35,6 +36,9 @@ void gemm_f64(const GemmDesc& d, const Tensor& a, const Tensor& b, const Tensor&
       for (int64_t col = 0; col < d.N; ++col) prod.col(col).array() += pbias[i * d.stride_bias + col];
     }
     if (d.act == Activation::ReLU) prod = prod.cwiseMax(0.0);
+    if (d.act == Activation::HardSwish)
+      prod = prod.unaryExpr([](double x) { return x * std::clamp(x + 3.0, 0.0, 6.0) / 6.0; });
+    if (d.act != Activation::None) prod *= double(d.act_scale);
     if (d.act == Activation::GELU) {
       prod = prod.unaryExpr(
           [](double x) { return 0.5 * x * (1.0 + std::tanh(0.7978845608028654 * (x + 0.044715 * x * x * x))); });

@@ -1,5 +1,6 @@
 // Vulkan kernels for image ops.
 #include <algorithm>
+#include <bit>
 #include <cstdlib>
 #include <string>
 
@@ -62,6 +63,7 @@ bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tens
   p.strideC = int32_t(u32(Cout * P));
   p.alpha = 1.f;
   p.bias_mode = b.defined() ? 1 : 0;
+  p.act = int32_t(g.act);
   p.K = int32_t(u32(K));
   p.Cin = int32_t(g.C);
   p.H = int32_t(g.H);
@@ -74,7 +76,7 @@ bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tens
   // 8 lanes, 16 output channels x 8 pixels per invocation, K unrolled twice (as the GEMM).
   constexpr uint32_t lanes = 8, tm = 16, tn4 = 2, ku = 2;
   const uint32_t gx = u32((p.N4 + lanes * tn4 - 1) / (lanes * tn4)), gy = u32((Cout + tm - 1) / tm);
-  dispatch<shaders::nn_conv2d_implicit>(x, {lanes, tm, tn4, ku}, {rd(w), rd(x), wr(y), rd(bias)}, p,
+  dispatch<shaders::nn_conv2d_implicit>(x, {lanes, tm, tn4, ku, std::bit_cast<uint32_t>(g.act_scale)}, {rd(w), rd(x), wr(y), rd(bias)}, p,
                                         gx, gy, u32(g.N));
   return true;
 }
@@ -97,8 +99,13 @@ void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tenso
   const int64_t n = g.N * g.C * ((g.Wo + columns - 1) / columns);
   const int64_t groups = (n + 63) / 64;
   const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, 65535));
-  // Kernel size, stride and columns are specialization constants (taps and window in registers).
-  dispatch<shaders::nn_depthwise_conv>(x, {u32(g.kh), u32(g.kw), u32(g.stride), u32(columns)},
+  // Kernel size, stride, columns and activation are specialization constants (taps and window in
+  // registers, one activation compiled in).
+  TL_CHECK(g.act == Activation::None || g.act == Activation::ReLU || g.act == Activation::HardSwish,
+           "depthwise_conv: activation " << to_string(g.act) << " not fused");
+  dispatch<shaders::nn_depthwise_conv>(x,
+                                       {u32(g.kh), u32(g.kw), u32(g.stride), u32(columns), uint32_t(g.act),
+                                        std::bit_cast<uint32_t>(g.act_scale)},
                                        {rd(x), rd(w), rd(bias), wr(y)}, p, gx, u32((groups + gx - 1) / gx), 1);
 }
 
