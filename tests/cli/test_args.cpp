@@ -143,9 +143,12 @@ TEST(cli_args, RejectsWhatItDoesNotUnderstand) {
       {{"--out", "--json"}, "option --out needs a value"},
       {{"--json=yes"}, "option --json takes no value"},
   };
-  for (const auto& [args, message] : cases) {
+  for (const auto& c : cases) {
+    // A named copy, not a structured binding: lambdas capture those only from C++20 compilers
+    // newer than clang 14 (the fuzz build's).
+    const auto& args = c.first;
     ArgParser p = sample_parser();
-    EXPECT_EQ(usage_error([&] { p.parse(args); }), message) << args[0];
+    EXPECT_EQ(usage_error([&] { p.parse(args); }), c.second) << args[0];
   }
 }
 
