@@ -22,6 +22,11 @@ if(trafficloc_sanitizers)
                                 -fno-omit-frame-pointer -g)
   # Bounds of std::vector and friends checked too (libstdc++'s assertions).
   add_compile_definitions(_GLIBCXX_ASSERTIONS)
+  # Under ASan, Eigen stops trusting malloc's 16-byte alignment (__SANITIZE_ADDRESS__) and
+  # allocates with its own offset scheme, while PCL's uninstrumented libraries keep plain
+  # malloc: a point cloud allocated on one side and freed on the other is a bad free. glibc's
+  # malloc is 16-byte aligned, which is all EIGEN_MAX_ALIGN_BYTES=16 asks.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
   add_compile_options(${trafficloc_sanitize_flags})
   add_link_options(-fsanitize=${trafficloc_sanitizers})
   if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")

@@ -47,8 +47,10 @@ PipelineCache::PipelineCache(VkDevice device, const DeviceInfo& info, const std:
   std::string dir = cache_dir.empty() ? default_cache_dir() : cache_dir;
   if (dir != "none" && !dir.empty()) {
     file_ = dir + "/pipelines-" + info.uuid + ".bin";
+    std::error_code ec;  // a folder in the file's place is no cache (reading it would throw)
     std::ifstream f(file_, std::ios::binary);
-    if (f) blob.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+    if (f && std::filesystem::is_regular_file(file_, ec))
+      blob.assign(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
   }
   VkPipelineCacheCreateInfo ci{};
   ci.sType = VK_STRUCTURE_TYPE_PIPELINE_CACHE_CREATE_INFO;

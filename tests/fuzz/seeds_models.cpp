@@ -114,6 +114,9 @@ std::vector<Seed> tfjs_seeds() {
   s.push_back({"broken_long_weights.tfjs", join(json, [&] { Bytes l = w; l.push_back(0); return l; }()), false});
   s.push_back({"broken_no_weights.tfjs", text_bytes(json), false});
   s.push_back({"broken_missing_file.tfjs", join(bytes_text(replaced(text_bytes(json), "\"w.bin\"", "\"x.bin\"")), w), false});
+  // A manifest path naming the model's own folder (found by the fuzzer: reading a folder threw
+  // past the parser's error handling).
+  s.push_back({"broken_path_is_a_folder.tfjs", join(bytes_text(replaced(text_bytes(json), "\"w.bin\"", "\"\"")), w), false});
   // 2^62 x 4 elements: 2^64, zero in 64 bits.
   s.push_back({"broken_huge_shape.tfjs",
                join(bytes_text(replaced(text_bytes(json), "[3,3,3,4]", "[\"4611686018427387904\",4,1,1]")), w), false});
