@@ -75,7 +75,7 @@ std::vector<char> read_file(const std::filesystem::path& p) {
   // A directory opens as a stream on Linux and then fails inside the read with an exception of
   // its own (found by the tfjs fuzz target: a manifest path naming a folder).
   std::error_code ec;
-  TL_CHECK(std::filesystem::is_regular_file(p, ec), p.string() << ": not a file");
+  TL_CHECK(!std::filesystem::exists(p, ec) || std::filesystem::is_regular_file(p, ec), p.string() << ": not a file");
   std::ifstream f(p, std::ios::binary);
   TL_CHECK(f, p.string() << ": cannot open");
   return std::vector<char>((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
