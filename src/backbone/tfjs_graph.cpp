@@ -174,7 +174,7 @@ TfjsGraph TfjsGraph::load(const std::string& json_path) {
         const unsigned char* src = reinterpret_cast<const unsigned char*>(data.data()) + offset;
         if (t.dtype == "int32") {
           t.ints.resize(n);
-          std::memcpy(t.ints.data(), src, n * 4);
+          if (n) std::memcpy(t.ints.data(), src, n * 4);  // an empty vector's data() may be null
         } else {
           t.values.resize(n);
           for (std::size_t i = 0; i < n; ++i) {

@@ -116,6 +116,12 @@ std::vector<Seed> tfjs_seeds() {
   s.push_back({"broken_missing_file.tfjs", join(bytes_text(replaced(text_bytes(json), "\"w.bin\"", "\"x.bin\"")), w), false});
   // A manifest path naming the model's own folder (found by the fuzzer: reading a folder threw
   // past the parser's error handling).
+  // An int32 weight with no elements (found by the fuzzer: memcpy from a null data()), the
+  // weight file without its 8 bytes.
+  s.push_back({"empty_int32_weight.tfjs",
+               join(bytes_text(replaced(text_bytes(json), "\"shape\":[2],\"dtype\":\"int32\"", "\"shape\":[0],\"dtype\":\"int32\"")),
+                    truncated(w, 8)),
+               true});
   s.push_back({"broken_path_is_a_folder.tfjs", join(bytes_text(replaced(text_bytes(json), "\"w.bin\"", "\"\"")), w), false});
   // 2^62 x 4 elements: 2^64, zero in 64 bits.
   s.push_back({"broken_huge_shape.tfjs",
