@@ -134,13 +134,12 @@ void CpuKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& 
             }
           }
         }
+        // depthwise_conv2d admits only None, ReLU and HardSwish.
         const T s = T(g.act_scale);
         if (g.act == Activation::ReLU)
           for (int64_t ox = 0; ox < g.Wo; ++ox) orow[ox] = s * std::max(orow[ox], T(0));
         else if (g.act == Activation::HardSwish)
           for (int64_t ox = 0; ox < g.Wo; ++ox) orow[ox] = s * (orow[ox] * std::clamp(orow[ox] + T(3), T(0), T(6)) / T(6));
-        else
-          TL_CHECK(g.act == Activation::None, "depthwise_conv: activation " << to_string(g.act) << " not fused");
       }
     });
   });

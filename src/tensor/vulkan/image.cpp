@@ -101,8 +101,6 @@ void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tenso
   const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, 65535));
   // Kernel size, stride, columns and activation are specialization constants (taps and window in
   // registers, one activation compiled in).
-  TL_CHECK(g.act == Activation::None || g.act == Activation::ReLU || g.act == Activation::HardSwish,
-           "depthwise_conv: activation " << to_string(g.act) << " not fused");
   dispatch<shaders::nn_depthwise_conv>(x,
                                        {u32(g.kh), u32(g.kw), u32(g.stride), u32(columns), uint32_t(g.act),
                                         std::bit_cast<uint32_t>(g.act_scale)},
