@@ -9,13 +9,11 @@
 // one batch (points concatenated, the image tokens repeated per tile) against
 // one call per tile, to show whether batching the tiles would pay
 // (docs/model.md has the figures).
-#include <malloc.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -23,6 +21,7 @@
 #include "backend_choice.hpp"
 #include "bench_util.hpp"
 #include "command.hpp"
+#include "process_memory.hpp"
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
 #include "trafficloc/io/dataset.hpp"
@@ -32,7 +31,6 @@
 #include "trafficloc/sim/dataset_generator.hpp"
 #include "trafficloc/tensor/ops.hpp"
 #include "trafficloc/train/training_sample.hpp"
-#include "trafficloc/vk/vulkan_backend.hpp"
 
 namespace trafficloc::cli {
 namespace {
@@ -41,24 +39,6 @@ namespace fs = std::filesystem;
 using namespace tensor;
 
 constexpr double kTargetCpuMs = 1500, kTargetRatio = 6, kTargetMemoryMb = 1024;
-
-// The process's peak resident set (VmHWM) in MiB; reset_peak_rss() sets it back
-// to the current resident set where the kernel allows it (clear_refs 5), so
-// that each backend gets its own peak.
-double peak_rss_mb() {
-  std::ifstream f("/proc/self/status");
-  std::string line;
-  while (std::getline(f, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  return -1;
-}
-bool reset_peak_rss() {
-  malloc_trim(0);
-  std::ofstream f("/proc/self/clear_refs");
-  f << "5";
-  f.close();
-  return f.good();
-}
 
 // The model: --model, else the default model, else the work-in-progress model
 // of the source tree (beside the executable's parent folder or the working
@@ -202,8 +182,7 @@ BackendFigures run_backend(const std::string& name, const ArgParser& p, const st
   // The peaks of the localization itself, before the batched probe below
   // allocates more.
   f.peak_rss_mb = peak_rss_mb();
-  if (auto* vk_be = dynamic_cast<vk::VulkanBackend*>(be.get()))
-    f.vulkan_mb = double(vk_be->context().memory_reserved_bytes()) / (1 << 20);
+  f.vulkan_mb = vulkan_reserved_mb(*be);
 
   // The tile stage's network alone: one call per tile, then all tiles in one
   // batch.

@@ -158,6 +158,27 @@ std::vector<Workload> workloads() {
                    return window_soft_argmax(cosine_similarity_map(v, f), 2, 0.1f);
                  });
                }});
+  // Memory-bound passes: a residual add of the fusion (576 x 128) and of an image map, and
+  // TF's one-sided SAME pad before a stride-2 convolution of the backbone.
+  auto add = [](int64_t rows, int64_t cols) {
+    return [rows, cols](Backend& be) {
+      auto a = random_tensor(be, {rows, cols}, 17), b = random_tensor(be, {rows, cols}, 18);
+      return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
+        NoGradGuard ng;
+        return tensor::add(a, b);
+      });
+    };
+  };
+  w.push_back({"add_576x128", "residual add, 576 x 128", 0, 3.0 * 576 * 128 * 4, add(576, 128)});
+  w.push_back({"add_96x144x256", "add, 96 x 144 x 256", 0, 3.0 * 96 * H * W * 4, add(96, H * W)});
+  w.push_back({"pad2d_16x144x256", "pad2d one row and column after, 16 x 144 x 256", 0, 2.0 * 16 * H * W * 4,
+               [](Backend& be) {
+                 auto x = random_tensor(be, {1, 16, H, W}, 19);
+                 return std::function<Tensor(const std::function<void()>&)>([=](const std::function<void()>&) {
+                   NoGradGuard ng;
+                   return pad2d(x, 0, 1, 0, 1);
+                 });
+               }});
   return w;
 }
 

@@ -102,15 +102,20 @@ Tensor TfConv::operator()(const Tensor& x, const TfHardSwish& then) const {
   TL_CHECK(x.rank() == 4 && x.dim(1) == in_channels,
            "layer '" << path() << "': expected (N, " << in_channels << ", H, W), got " << to_string(x.shape()));
   Tensor in = x;
-  int64_t pad = 0;
+  ConvPadding pad;
   if (same) {
     int64_t t, b, l, r;
     same_padding(x.dim(2), kh, stride, t, b);
     same_padding(x.dim(3), kw, stride, l, r);
-    pad = std::min({t, b, l, r});
-    // conv2d pads symmetrically; the rest (TF's one extra row/column after) is explicit.
-    if (t != pad || b != pad || l != pad || r != pad)
-      in = pad2d(x, int(t - pad), int(b - pad), int(l - pad), int(r - pad));
+    // The convolution pads min(t, l) on every side and TF's extra rows and columns after the
+    // input by itself; only padding before the input beyond that needs a padded copy.
+    const int64_t before = std::min(t, l);
+    pad = ConvPadding(int(before), int(b - before), int(r - before));
+    if (t != before || l != before || b < before || r < before) {
+      const int64_t p = std::min({t, b, l, r});
+      in = pad2d(x, int(t - p), int(b - p), int(l - p), int(r - p));
+      pad = ConvPadding(int(p));
+    }
   }
   // The fused Relu, or else the hard swish that follows in the graph, runs inside the
   // convolution (its epilogue) instead of as a pass of its own over the output.
@@ -120,8 +125,8 @@ Tensor TfConv::operator()(const Tensor& x, const TfHardSwish& then) const {
     act = Activation::HardSwish;
     act_scale = then.factor;
   }
-  Tensor y = depthwise ? depthwise_conv2d(in, weight, bias, stride, int(pad), act, act_scale)
-                       : conv2d(in, weight, bias, stride, int(pad), act, act_scale);
+  Tensor y = depthwise ? depthwise_conv2d(in, weight, bias, stride, pad, act, act_scale)
+                       : conv2d(in, weight, bias, stride, pad, act, act_scale);
   return then.on && fused_relu ? then(y) : y;
 }
 

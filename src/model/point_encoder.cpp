@@ -51,7 +51,7 @@ PointFeatures PointEncoder::operator()(const TileInput& tile) const {
     for (int a = 0; a < 3; ++a) centres[j * 3 + a] = g.centres[j][a];
   const Tensor x = Tensor::from_host(be, {int64_t(n), 6}, std::span<const float>(in));
   PointFeatures out;
-  out.points = relu(point2(relu(point1(x))));
+  out.points = point2(point1(x, Activation::ReLU), Activation::ReLU);
   std::vector<int32_t> group_of_point(g.groups.group_of_point.begin(), g.groups.group_of_point.end());
   const Tensor pooled = scatter_rows(out.points, group_of_point, int64_t(m), ScatterMode::Max);
   const Tensor c = Tensor::from_host(be, {int64_t(m), 3}, std::span<const float>(centres));

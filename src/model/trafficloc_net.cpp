@@ -25,7 +25,8 @@ EncodedImage TrafficLocNet::encode_image(const Tensor& image) const {
   EncodedImage e;
   e.tokens = reshape(add(f.patches, patch_encoding), {1, config.patches(), config.dim});
   const Tensor& fm = f.fine_map;
-  e.fine_map = l2_normalize(reshape(fm, {fm.dim(1), fm.dim(2) * fm.dim(3)}), 0);
+  // Cell-major (one row per cell) so that fine matching gathers a window's cells as rows.
+  e.fine_map = l2_normalize(transpose(reshape(fm, {fm.dim(1), fm.dim(2) * fm.dim(3)}), 0, 1), 1);
   return e;
 }
 
@@ -46,7 +47,7 @@ TileOutput TrafficLocNet::match_tile(const EncodedImage& image, const TileInput&
   const Tensor pts = reshape(fused.points, {m, config.dim});
   const Tensor img = reshape(fused.image, {config.patches(), config.dim});
   TileOutput out;
-  out.frustum_logits = frustum_out(gelu(frustum_hidden(pts)));
+  out.frustum_logits = frustum_out(frustum_hidden(pts, Activation::GELU));
   out.point_coarse = l2_normalize(point_coarse_head(pts), 1);
   // (dim, patches) = W img^T: the GEMM reads the tokens transposed.
   out.image_coarse = l2_normalize(matmul(image_coarse_head.weight, img, false, true), 0);
@@ -63,20 +64,22 @@ Tensor TrafficLocNet::fine_logits(const EncodedImage& image, const TileOutput& t
                                   const std::vector<Eigen::Vector2i>& top_left) const {
   TL_CHECK(rows.size() == top_left.size() && !rows.empty(), "fine matching: one window per group");
   const int w = config.window, fw = config.fine_width(), fh = config.fine_height();
-  const int64_t cells = int64_t(fw) * fh, k = int64_t(rows.size());
-  // Similarity of each chosen group to the whole fine map (cheap: K x C' x cells), then the
-  // window's cells gathered from it.
-  const Tensor full = matmul(gather_rows(tile.point_fine, rows), image.fine_map);
-  std::vector<int32_t> cell_rows(std::size_t(k) * w * w);
+  const int64_t k = int64_t(rows.size()), cells = int64_t(w) * w, channels = image.fine_map.dim(1);
+  // Only the window's cells: their feature rows gathered cell-major (row c * k + i is cell c of
+  // group i's window), times the group's unit feature broadcast over the cells, summed over
+  // channels. (Matching against the whole fine map first cost K x cells of the map, 150 times
+  // the windows' work.)
+  std::vector<int32_t> cell_rows(std::size_t(cells * k));
   for (int64_t i = 0; i < k; ++i) {
     const Eigen::Vector2i& tl = top_left[std::size_t(i)];
     TL_CHECK(tl.x() >= 0 && tl.y() >= 0 && tl.x() + w <= fw && tl.y() + w <= fh, "fine matching: window outside the map");
     for (int r = 0; r < w; ++r)
       for (int c = 0; c < w; ++c)
-        cell_rows[(std::size_t(i) * w + r) * w + c] = int32_t(i * cells + int64_t(tl.y() + r) * fw + tl.x() + c);
+        cell_rows[std::size_t((r * w + c) * k + i)] = int32_t(int64_t(tl.y() + r) * fw + tl.x() + c);
   }
-  const Tensor windows = gather_rows(reshape(full, {k * cells, 1}), cell_rows);
-  return scale(reshape(windows, {k, w, w}), 1.f / config.fine_temperature);
+  const Tensor window_features = reshape(gather_rows(image.fine_map, cell_rows), {cells, k, channels});
+  const Tensor dots = sum(mul(window_features, gather_rows(tile.point_fine, rows)), 2);  // (cells, k)
+  return scale(reshape(transpose(dots, 0, 1), {k, w, w}), 1.f / config.fine_temperature);
 }
 
 Tensor image_tensor(Backend& backend, const RgbImage& image) {

@@ -16,7 +16,7 @@ Linear::Linear(const Scope& s, int64_t in, int64_t out, bool with_bias) : Module
   if (with_bias) parameter(bias, "bias", {out}, Init::constant(0.f));
 }
 
-Tensor Linear::operator()(const Tensor& x) const { return linear(x, weight, bias); }
+Tensor Linear::operator()(const Tensor& x, Activation act) const { return linear(x, weight, bias, act); }
 
 Conv2d::Conv2d(const Scope& s, int64_t in, int64_t out, int kernel, int stride_, bool with_bias)
     : Module(s), stride(stride_), padding(kernel / 2) {
@@ -37,7 +37,7 @@ Tensor LayerNorm::operator()(const Tensor& x) const { return layer_norm(x, gamma
 Mlp::Mlp(const Scope& s, int64_t dim, int64_t hidden)
     : Module(s), fc1(child("fc1"), dim, hidden), fc2(child("fc2"), hidden, dim) {}
 
-Tensor Mlp::operator()(const Tensor& x) const { return fc2(gelu(fc1(x))); }
+Tensor Mlp::operator()(const Tensor& x) const { return fc2(fc1(x, Activation::GELU)); }
 
 MultiHeadAttention::MultiHeadAttention(const Scope& s, int64_t dim, int h)
     : Module(s), q(child("q"), dim, dim), k(child("k"), dim, dim), v(child("v"), dim, dim),

@@ -3,6 +3,7 @@ trafficloc_add_module(tensor
   SOURCES
     tensor.cpp
     arena.cpp
+    flop_count.cpp
     autograd.cpp
     kernels.cpp
     shape_ops.cpp

@@ -3,6 +3,7 @@
 
 #include "cpu/gemm_f64.hpp"
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/tensor/flop_count.hpp"
 
 namespace trafficloc::tensor::detail {
 
@@ -23,6 +24,7 @@ void gemm(const GemmDesc& desc, const Tensor& a, const Tensor& b, const Tensor& 
     TL_CHECK(bias.defined() && bias.numel() >= desc.bias_extent(), "gemm: bias too small");
     check_same_backend(a, bias, "gemm");
   }
+  FlopCount::add(desc.flops());
   if (a.dtype() == DType::F64) {
     cpu::gemm_f64(desc, a, b, c, desc.bias != BiasMode::None ? bias : Tensor());
     return;

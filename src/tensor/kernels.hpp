@@ -56,6 +56,10 @@ Kernels& vulkan_kernels();
 void gemm(const GemmDesc& desc, const Tensor& a, const Tensor& b, const Tensor& c,
           const Tensor& bias = {});
 
+// The activation and its scale as ops of their own (autograd records them), after a recorded
+// GEMM or convolution whose kernel would otherwise have applied them in its epilogue.
+Tensor activation_op(const Tensor& y, Activation act, float act_scale);
+
 // Helpers for the ops.
 Tensor empty_like(const Tensor& t);
 Tensor empty_like(const Tensor& t, Shape shape, DType dtype);

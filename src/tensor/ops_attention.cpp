@@ -6,6 +6,7 @@
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/tensor/attention.hpp"
 #include "trafficloc/tensor/autograd.hpp"
+#include "trafficloc/tensor/flop_count.hpp"
 
 namespace trafficloc::tensor {
 
@@ -114,6 +115,7 @@ AttentionResult attention(const Tensor& q, const Tensor& k, const Tensor& v, int
   Tensor lse = empty_like(q, {d.B, d.H, d.Lq}, q.dtype());
   AttentionResult r;
   if (d.B > 0 && d.Lq > 0) kernels_for(q).attention_forward(q, k, v, o, lse, d.B, d.Lq, d.Lk, d.H, d.D, scale);
+  FlopCount::add(4.0 * double(d.B) * double(d.H) * double(d.Lq) * double(d.Lk) * double(d.D));  // q.k and p.v
   r.out = o;
   const int64_t nl = static_cast<int64_t>(logit_heads.size());
   if (nl) {

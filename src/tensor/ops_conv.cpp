@@ -4,6 +4,7 @@
 #include "trafficloc/tensor/autograd.hpp"
 #include "trafficloc/tensor/conv.hpp"
 #include "trafficloc/tensor/elementwise.hpp"
+#include "trafficloc/tensor/flop_count.hpp"
 #include "trafficloc/tensor/reduce.hpp"
 #include "trafficloc/tensor/shape_ops.hpp"
 
@@ -13,7 +14,7 @@ using namespace detail;
 
 namespace {
 
-Kernels::ConvGeom conv_geometry(const Tensor& x, const Tensor& w, int stride, int padding,
+Kernels::ConvGeom conv_geometry(const Tensor& x, const Tensor& w, int stride, const ConvPadding& padding,
                                 bool depthwise, const char* name) {
   check_real(x, name);
   check_real(w, name);
@@ -21,18 +22,24 @@ Kernels::ConvGeom conv_geometry(const Tensor& x, const Tensor& w, int stride, in
   TL_CHECK(x.dtype() == w.dtype(), name << ": mixed dtypes");
   TL_CHECK(x.rank() == 4, name << ": input must be (N, C, H, W), got " << to_string(x.shape()));
   TL_CHECK(w.rank() == 4, name << ": weight must be rank 4, got " << to_string(w.shape()));
-  TL_CHECK(stride >= 1 && padding >= 0, name << ": bad stride " << stride << " / padding " << padding);
+  const int pad = padding.size;
+  TL_CHECK(stride >= 1 && pad >= 0 && padding.extra_bottom >= 0 && padding.extra_right >= 0,
+           name << ": bad stride " << stride << " / padding " << pad << " (+" << padding.extra_bottom << ", +"
+                << padding.extra_right << ")");
   if (depthwise)
     TL_CHECK(w.dim(0) == x.dim(1) && w.dim(1) == 1,
              name << ": weight " << to_string(w.shape()) << " is not (C, 1, kh, kw) for C = " << x.dim(1));
   else
     TL_CHECK(w.dim(1) == x.dim(1), name << ": weight " << to_string(w.shape()) << " does not take "
                                         << x.dim(1) << " input channels");
-  Kernels::ConvGeom g{x.dim(0), x.dim(1), x.dim(2), x.dim(3), w.dim(2), w.dim(3), stride, padding, 0, 0};
-  TL_CHECK(g.H + 2 * padding >= g.kh && g.W + 2 * padding >= g.kw && g.kh > 0 && g.kw > 0,
+  Kernels::ConvGeom g{x.dim(0), x.dim(1), x.dim(2), x.dim(3), w.dim(2), w.dim(3), stride, pad, 0, 0};
+  // The kernels read zeros outside the input, so the extra rows and columns after it only make
+  // the output larger.
+  const int64_t padded_h = g.H + 2 * pad + padding.extra_bottom, padded_w = g.W + 2 * pad + padding.extra_right;
+  TL_CHECK(padded_h >= g.kh && padded_w >= g.kw && g.kh > 0 && g.kw > 0,
            name << ": kernel " << g.kh << "x" << g.kw << " larger than the padded input");
-  g.Ho = (g.H + 2 * padding - g.kh) / stride + 1;
-  g.Wo = (g.W + 2 * padding - g.kw) / stride + 1;
+  g.Ho = (padded_h - g.kh) / stride + 1;
+  g.Wo = (padded_w - g.kw) / stride + 1;
   return g;
 }
 
@@ -42,19 +49,6 @@ void check_bias(const Tensor& x, const Tensor& bias, int64_t channels, const cha
   TL_CHECK(bias.shape() == Shape{channels}, name << ": bias must have shape (" << channels << ")");
 }
 
-// The activation and its scale as ops of their own, after a recorded convolution.
-Tensor activation_op(const Tensor& y, Activation act, float act_scale) {
-  Tensor a;
-  switch (act) {
-    case Activation::None: return y;
-    case Activation::ReLU: a = relu(y); break;
-    case Activation::GELU: a = gelu(y); break;
-    case Activation::HardSwish: a = hard_swish(y); break;
-  }
-  TL_CHECK(a.defined(), "unknown activation " << int(act));
-  return act_scale == 1.f ? a : scale(a, act_scale);
-}
-
 // Gradient of a per-channel bias: dy (N, C, H, W) summed over N, H, W.
 Tensor bias_grad(const Tensor& gy) {
   return sum(sum(gy.view({gy.dim(0), gy.dim(1), gy.dim(2) * gy.dim(3)}), 2), 0);
@@ -62,8 +56,8 @@ Tensor bias_grad(const Tensor& gy) {
 
 }  // namespace
 
-Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, int padding, Activation act,
-              float act_scale) {
+Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, ConvPadding padding,
+              Activation act, float act_scale) {
   if (act != Activation::None && should_record({&x, &w, &bias}))
     return activation_op(conv2d(x, w, bias, stride, padding), act, act_scale);
   Kernels::ConvGeom g = conv_geometry(x, w, stride, padding, false, "conv2d");
@@ -75,7 +69,7 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
   if (y.numel() == 0) return y;
   // A 1x1 convolution with stride 1 and no padding is a GEMM on the input itself: its im2col
   // matrix is x viewed as (N, C, H * W), so neither pass copies it (most of MobileNetV3's convs).
-  const bool pointwise = g.kh == 1 && g.kw == 1 && stride == 1 && padding == 0;
+  const bool pointwise = g.kh == 1 && g.kw == 1 && stride == 1 && g.Ho == g.H && g.Wo == g.W && g.pad == 0;
   auto im2col = [x, g, K, P, pointwise] {
     if (pointwise) return x.detach().view({g.N, K, P});
     Tensor cols = empty_like(x, {g.N, K, P}, x.dtype());
@@ -85,7 +79,9 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
   // Vulkan runs an implicit GEMM (no K x P matrix in memory); the CPU expands im2col and runs
   // Eigen's GEMM on it. The backward needs the expanded matrix for dW either way.
   Tensor cols;
-  if (!kernels_for(x).conv2d_implicit(x, w, bias, y, g)) {
+  if (kernels_for(x).conv2d_implicit(x, w, bias, y, g)) {
+    FlopCount::add(2.0 * double(g.N) * double(Cout) * double(K) * double(P));
+  } else {
     cols = im2col();
     GemmDesc d;
     d.M = Cout; d.N = P; d.K = K;
@@ -128,7 +124,7 @@ Tensor conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride, 
 }
 
 Tensor depthwise_conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, int stride,
-                        int padding, Activation act, float act_scale) {
+                        ConvPadding padding, Activation act, float act_scale) {
   TL_CHECK(act == Activation::None || act == Activation::ReLU || act == Activation::HardSwish,
            "depthwise_conv2d: activation " << to_string(act) << " is not fused (use None, ReLU or HardSwish)");
   if (act != Activation::None && should_record({&x, &w, &bias}))
@@ -140,6 +136,7 @@ Tensor depthwise_conv2d(const Tensor& x, const Tensor& w, const Tensor& bias, in
   Tensor y = empty_like(x, {g.N, g.C, g.Ho, g.Wo}, x.dtype());
   if (y.numel() == 0) return y;
   kernels_for(x).depthwise_conv(x, w, bias, y, g);
+  FlopCount::add(2.0 * double(y.numel()) * double(g.kh * g.kw));
   if (should_record({&x, &w, &bias})) {
     record("depthwise_conv2d", {x, w, bias}, {&y}, [x, w, bias, g](const std::vector<Tensor>& gr) {
       Tensor gx = empty_like(x), gw = empty_like(w), gb;

@@ -94,4 +94,20 @@ Tensor hard_sigmoid(const Tensor& x) { return unary_op(UnaryOp::HardSigmoid, 0.f
 Tensor exp(const Tensor& x) { return unary_op(UnaryOp::Exp, 0.f, x, "exp"); }
 Tensor log(const Tensor& x) { return unary_op(UnaryOp::Log, 0.f, x, "log"); }
 
+namespace detail {
+
+Tensor activation_op(const Tensor& y, Activation act, float act_scale) {
+  Tensor a;
+  switch (act) {
+    case Activation::None: return y;
+    case Activation::ReLU: a = relu(y); break;
+    case Activation::GELU: a = gelu(y); break;
+    case Activation::HardSwish: a = hard_swish(y); break;
+  }
+  TL_CHECK(a.defined(), "unknown activation " << int(act));
+  return act_scale == 1.f ? a : scale(a, act_scale);
+}
+
+}  // namespace detail
+
 }  // namespace trafficloc::tensor

@@ -74,7 +74,8 @@ Tensor matmul(const Tensor& a, const Tensor& b, bool ta, bool tb) {
   return c;
 }
 
-Tensor linear(const Tensor& x, const Tensor& w, const Tensor& bias) {
+Tensor linear(const Tensor& x, const Tensor& w, const Tensor& bias, Activation act) {
+  if (act != Activation::None && should_record({&x, &w, &bias})) return activation_op(linear(x, w, bias), act, 1.f);
   check_real(x, "linear");
   check_real(w, "linear");
   check_same_backend(x, w, "linear");
@@ -95,6 +96,7 @@ Tensor linear(const Tensor& x, const Tensor& w, const Tensor& bias) {
     d.K = in;
     d.trans_b = true;
     d.bias = bias.defined() ? BiasMode::PerColumn : BiasMode::None;
+    d.act = act;
     if (in == 0) kernels_for(y).fill(y, 0.0);
     else gemm(d, x, w, y, bias);
   }

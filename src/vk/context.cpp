@@ -505,6 +505,26 @@ void Context::copy(const BufferSlice& src, const BufferSlice& dst, std::size_t b
   b.empty = false;
 }
 
+void Context::copy_rows(const BufferSlice& src, std::size_t src_pitch, const BufferSlice& dst, std::size_t dst_pitch,
+                        std::size_t rows, std::size_t row_bytes) {
+  auto& I = *impl_;
+  DeviceBuffer& s = I.device_buffer(src, "copy source");
+  DeviceBuffer& d = I.device_buffer(dst, "copy destination");
+  if (rows == 0 || row_bytes == 0) return;
+  const std::size_t src_span = (rows - 1) * src_pitch + row_bytes, dst_span = (rows - 1) * dst_pitch + row_bytes;
+  TL_CHECK(src.offset + src_span <= s.size_bytes() && dst.offset + dst_span <= d.size_bytes(),
+           "vulkan copy: rows overflow their buffer");
+  Batch& b = I.batch();
+  I.reference(b, s);
+  I.reference(b, d);
+  const std::size_t sb = s.block_offset() + src.offset, dbeg = d.block_offset() + dst.offset;
+  I.order({{Range{s.vk_buffer(), sb, sb + src_span}, false}, {Range{d.vk_buffer(), dbeg, dbeg + dst_span}, true}});
+  std::vector<VkBufferCopy> regions(rows);
+  for (std::size_t r = 0; r < rows; ++r) regions[r] = {sb + r * src_pitch, dbeg + r * dst_pitch, row_bytes};
+  api().vkCmdCopyBuffer(b.cmd, s.vk_buffer(), d.vk_buffer(), uint32_t(rows), regions.data());
+  b.empty = false;
+}
+
 bool provoke_validation_error_for_test(Context& ctx) {
   if (!ctx.options().validation) return false;
   // A buffer with size 0 is invalid usage (VUID-VkBufferCreateInfo-size-00912).

@@ -130,6 +130,11 @@ std::vector<OpCase> op_cases() {
   // TF 'SAME' stride 2 on an even size: pad 0 before and 1 after, then a 3x3 convolution.
   c.push_back({"pad2d_conv_stride2", {{1, 2, 6, 4}, {3, 2, 3, 3}},
                [](const Ts& x) { return Ts{conv2d(pad2d(x[0], 0, 1, 0, 1), x[1], Tensor(), 2, 0)}; }});
+  // The same without the copy: the convolutions pad after the input themselves.
+  c.push_back({"conv2d_extra_padding", {{1, 2, 6, 4}, {3, 2, 3, 3}, {3}},
+               [](const Ts& x) { return Ts{conv2d(x[0], x[1], x[2], 2, ConvPadding(0, 1, 1))}; }});
+  c.push_back({"depthwise_5x5_extra_padding", {{1, 2, 8, 10}, {2, 1, 5, 5}, {2}},
+               [](const Ts& x) { return Ts{depthwise_conv2d(x[0], x[1], x[2], 2, ConvPadding(1, 1, 1))}; }});
   c.push_back({"concat_channels", {{2, 3, 4, 5}, {2, 2, 4, 5}, {2, 1, 4, 5}},
                [](const Ts& x) { return Ts{concat_channels({x[0], x[1], x[2]})}; }});
   c.push_back({"concat_axis0", {{2, 3}, {1, 3}, {4, 3}},

@@ -1,6 +1,6 @@
-// Convolutions with a fused activation (conv2d's GEMM epilogue, the depthwise kernel) against
-// the same convolution followed by the activation ops, on the CPU backend and on Vulkan: not
-// recorded (the fused kernels run) and recorded (the ops run, gradients flow).
+// Convolutions and linear layers with a fused activation (the GEMM epilogue, the depthwise
+// kernel) against the same op followed by the activation ops, on the CPU backend and on Vulkan:
+// not recorded (the fused kernels run) and recorded (the ops run, gradients flow).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +14,7 @@
 #include "trafficloc/tensor/autograd.hpp"
 #include "trafficloc/tensor/conv.hpp"
 #include "trafficloc/tensor/elementwise.hpp"
+#include "trafficloc/tensor/matmul.hpp"
 #include "vulkan_fixture.hpp"
 
 namespace trafficloc::tensor::testing {
@@ -86,6 +87,32 @@ void check_backend(Backend& be) {
       }
     }
 }
+
+// linear(x, w, b, act): rows that are not a multiple of the GEMM tiles, a batch dimension.
+void check_linear(Backend& be) {
+  uint32_t seed = 100;
+  for (Activation act : {Activation::ReLU, Activation::GELU, Activation::HardSwish}) {
+    const std::string what = std::string("linear ") + to_string(act);
+    Tensor x = random_tensor(be, {3, 37, 20}, 3.f, seed++), w = random_tensor(be, {19, 20}, 0.5f, seed++),
+           b = random_tensor(be, {19}, 1.f, seed++);
+    const std::vector<float> want = reference_activation(linear(x, w, b), act, 1.f).to_host();
+    expect_close(linear(x, w, b, act).to_host(), want, what + " (fused)");
+    Tensor wg = w.clone().requires_grad_();
+    Tensor y = linear(x, wg, b, act);
+    expect_close(y.to_host(), want, what + " (recorded)");
+    backward(y);
+    Tensor wr = w.clone().requires_grad_();
+    backward(reference_activation(linear(x, wr, b), act, 1.f));
+    expect_close(wg.grad().to_host(), wr.grad().to_host(), what + " (weight gradient)");
+  }
+}
+
+TEST(FusedActivation, CpuLinearMatchesTheActivationOps) {
+  cpu::CpuBackend be(2);
+  check_linear(be);
+}
+
+TEST(FusedActivation, VulkanLinearMatchesTheActivationOps) { check_linear(shared_vulkan()); }
 
 TEST(FusedActivation, CpuConvolutionsMatchTheActivationOps) {
   cpu::CpuBackend be(2);

@@ -166,6 +166,26 @@ TEST(Ops, Pad2dPlacesTheInputAndZerosTheBorder) {
   EXPECT_THROW(pad2d(x, -1, 0, 0, 0), Error);
 }
 
+// Extra padding after the input equals convolving an explicitly padded copy (TF 'SAME').
+TEST(Ops, ConvExtraPaddingEqualsAPaddedCopy) {
+  cpu::CpuBackend be(1);
+  auto values = [](int64_t n, double step) {
+    std::vector<float> v(static_cast<std::size_t>(n));
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] = float(std::sin(step * double(i + 1)));
+    return v;
+  };
+  const Tensor x = Tensor::from_host(be, {1, 3, 8, 6}, std::span<const float>(values(144, 0.7)));
+  const Tensor w = Tensor::from_host(be, {2, 3, 3, 3}, std::span<const float>(values(54, 1.3)));
+  const Tensor dw = Tensor::from_host(be, {3, 1, 5, 5}, std::span<const float>(values(75, 0.4)));
+  const Tensor conv = conv2d(x, w, Tensor(), 2, ConvPadding(0, 1, 1));
+  ASSERT_EQ(conv.shape(), (Shape{1, 2, 4, 3}));
+  EXPECT_EQ(conv.to_host(), conv2d(pad2d(x, 0, 1, 0, 1), w, Tensor(), 2, 0).to_host());
+  const Tensor depthwise = depthwise_conv2d(x, dw, Tensor(), 2, ConvPadding(1, 1, 2));
+  ASSERT_EQ(depthwise.shape(), (Shape{1, 3, 4, 3}));
+  EXPECT_EQ(depthwise.to_host(), depthwise_conv2d(pad2d(x, 0, 1, 0, 2), dw, Tensor(), 2, 1).to_host());
+  EXPECT_THROW(conv2d(x, w, Tensor(), 1, ConvPadding(0, -1, 0)), Error);
+}
+
 TEST(Ops, AttentionLogitsAreUnscaledDotProducts) {
   cpu::CpuBackend be(1);
   std::vector<double> q(1 * 2 * 4), k(1 * 3 * 4);

@@ -19,7 +19,7 @@ namespace trafficloc::model {
 
 struct EncodedImage {
   Tensor tokens;    // (1, patches, dim) with positional encodings
-  Tensor fine_map;  // (fine_channels, fine_h * fine_w), unit-length columns
+  Tensor fine_map;  // (fine_h * fine_w, fine_channels): one unit-length row per cell
 };
 
 struct TileOutput {

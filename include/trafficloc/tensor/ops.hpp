@@ -18,6 +18,7 @@
 #include "trafficloc/tensor/autograd.hpp"
 #include "trafficloc/tensor/conv.hpp"
 #include "trafficloc/tensor/elementwise.hpp"
+#include "trafficloc/tensor/flop_count.hpp"
 #include "trafficloc/tensor/index.hpp"
 #include "trafficloc/tensor/match.hpp"
 #include "trafficloc/tensor/matmul.hpp"

@@ -98,6 +98,9 @@ class Context {
   // Records a fill of `bytes` (multiple of 4) with a 32-bit pattern, or a buffer copy.
   void fill(const BufferSlice& dst, std::size_t bytes, uint32_t value);
   void copy(const BufferSlice& src, const BufferSlice& dst, std::size_t bytes);
+  // Records one copy of `rows` rows of `row_bytes`, rows `src_pitch` / `dst_pitch` bytes apart.
+  void copy_rows(const BufferSlice& src, std::size_t src_pitch, const BufferSlice& dst, std::size_t dst_pitch,
+                 std::size_t rows, std::size_t row_bytes);
 
   // Creates (and on lavapipe JIT-compiles, by running it once on empty input is not possible,
   // so this only builds) the pipeline ahead of the first dispatch.

@@ -69,15 +69,16 @@ void dispatch(const Tensor& any, std::vector<uint32_t> spec, std::initializer_li
 
 // Records a 1-D dispatch of n invocations (local size `local`), spread over a 2-D grid when
 // the group count exceeds the 65535 that every device supports in x.
+// `spec` are the shader's specialization constants (one pipeline per distinct set).
 template <class Shader, class Push>
 void run_1d(const Tensor& any, std::initializer_list<vk::Binding> bindings, const Push& push, int64_t n,
-            uint32_t local) {
+            uint32_t local, std::vector<uint32_t> spec = {}) {
   check_push<Shader, Push>();
   if (n <= 0) return;
   const int64_t groups = (n + local - 1) / local;
   const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, 65535));
   const uint32_t gy = u32((groups + gx - 1) / gx);
-  context_of(any).dispatch(vk::Kernel{Shader::name}, bindings, push, gx, gy, 1);
+  context_of(any).dispatch(vk::Kernel{Shader::name, std::move(spec)}, bindings, push, gx, gy, 1);
 }
 
 }  // namespace trafficloc::tensor::vulkan

@@ -19,28 +19,46 @@ void VulkanKernels::fill(const Tensor& y, double value) {
 
 void VulkanKernels::copy2d(const Tensor& src, int64_t src_ld, const Tensor& dst, int64_t dst_ld,
                            int64_t rows, int64_t cols) {
+  // Rows of 64 elements or more (concatenating channels or tokens): a transfer command, a
+  // memcpy per row on CPU devices instead of a bounds-checked load and store per element.
+  if (cols >= 64 && src.buffer() != dst.buffer()) {
+    const std::size_t e = src.element_bytes();
+    context_of(src).copy_rows(src.slice(), std::size_t(src_ld) * e, dst.slice(), std::size_t(dst_ld) * e,
+                              std::size_t(rows), std::size_t(cols) * e);
+    return;
+  }
   struct { uint32_t rows, cols, src_off, src_ld, dst_off, dst_ld; } p{
       u32(rows), u32(cols), off(src), u32(src_ld), off(dst), u32(dst_ld)};
   run_1d<shaders::nn_copy2d>(src, {rd(src), wr(dst)}, p, rows * cols, 256);
 }
 
 void VulkanKernels::unary(UnaryOp op, float alpha, const Tensor& x, const Tensor& y) {
-  struct { uint32_t n, x_off, y_off, op; float alpha; } p{u32(x.numel()), off(x), off(y), uint32_t(op), alpha};
-  run_1d<shaders::nn_unary>(x, {rd(x), wr(y)}, p, x.numel(), 256);
+  struct { uint32_t n, x_off, y_off; float alpha; } p{u32(x.numel()), off(x), off(y), alpha};
+  if (p.n % 4 == 0 && p.x_off % 4 == 0 && p.y_off % 4 == 0) {
+    const decltype(p) p4{p.n / 4, p.x_off / 4, p.y_off / 4, alpha};
+    run_1d<shaders::nn_unary_vec4>(x, {rd(x), wr(y)}, p4, p4.n, 256, {uint32_t(op)});
+    return;
+  }
+  run_1d<shaders::nn_unary>(x, {rd(x), wr(y)}, p, x.numel(), 256, {uint32_t(op)});
 }
 
 void VulkanKernels::unary_backward(UnaryOp op, float alpha, const Tensor& x, const Tensor& gy,
                                    const Tensor& gx) {
-  struct { uint32_t n, x_off, gy_off, gx_off, op; float alpha; } p{
-      u32(x.numel()), off(x), off(gy), off(gx), uint32_t(op), alpha};
-  run_1d<shaders::nn_unary_backward>(x, {rd(x), rd(gy), wr(gx)}, p, x.numel(), 256);
+  struct { uint32_t n, x_off, gy_off, gx_off; float alpha; } p{u32(x.numel()), off(x), off(gy), off(gx), alpha};
+  run_1d<shaders::nn_unary_backward>(x, {rd(x), rd(gy), wr(gx)}, p, x.numel(), 256, {uint32_t(op)});
 }
 
 void VulkanKernels::binary(BinaryOp op, const Tensor& a, const Tensor& b, const Tensor& y) {
-  struct { uint32_t n, nb, a_off, b_off, y_off, op; } p{
-      u32(a.numel()), u32(b.numel()), off(a), off(b), off(y), uint32_t(op)};
+  struct { uint32_t n, nb, a_off, b_off, y_off; } p{u32(a.numel()), u32(b.numel()), off(a), off(b), off(y)};
+  const std::vector<uint32_t> spec{uint32_t(op), b.numel() != a.numel() ? 1u : 0u};
   // y may alias a (in-place accumulation): bind it read-write.
-  run_1d<shaders::nn_binary>(a, {rd(a), rd(b), a.buffer() == y.buffer() ? rw(y) : wr(y)}, p, a.numel(), 256);
+  const vk::Binding out = a.buffer() == y.buffer() ? rw(y) : wr(y);
+  if (p.n % 4 == 0 && p.nb % 4 == 0 && p.a_off % 4 == 0 && p.b_off % 4 == 0 && p.y_off % 4 == 0) {
+    const decltype(p) p4{p.n / 4, p.nb / 4, p.a_off / 4, p.b_off / 4, p.y_off / 4};
+    run_1d<shaders::nn_binary_vec4>(a, {rd(a), rd(b), out}, p4, p4.n, 256, spec);
+    return;
+  }
+  run_1d<shaders::nn_binary>(a, {rd(a), rd(b), out}, p, a.numel(), 256, spec);
 }
 
 void VulkanKernels::adam(const Tensor& param, const Tensor& grad, const Tensor& m, const Tensor& v,

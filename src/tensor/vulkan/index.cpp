@@ -18,6 +18,11 @@ void VulkanKernels::permute(const Tensor& x, const Tensor& y, const std::vector<
 void VulkanKernels::gather_rows(const Tensor& x, const Tensor& index, const Tensor& y, int64_t M,
                                 int64_t C) {
   struct { uint32_t M, C, x_off, i_off, y_off; } p{u32(M), u32(C), off(x), off(index), off(y)};
+  if (p.C % 4 == 0 && p.x_off % 4 == 0 && p.y_off % 4 == 0) {  // vec4 rows (see binary_vec4.comp)
+    const decltype(p) p4{p.M, p.C / 4, p.x_off / 4, p.i_off, p.y_off / 4};
+    run_1d<shaders::nn_gather_rows_vec4>(x, {rd(x), rd(index), wr(y)}, p4, M * (C / 4), 256);
+    return;
+  }
   run_1d<shaders::nn_gather_rows>(x, {rd(x), rd(index), wr(y)}, p, M * C, 256);
 }
 
