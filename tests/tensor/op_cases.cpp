@@ -25,6 +25,10 @@ std::vector<OpCase> op_cases() {
   c.push_back({"mul", {{1, 13}, {1, 13}}, [](const Ts& x) { return Ts{mul(x[0], x[1])}; }});
   c.push_back({"mul_broadcast", {{3, 7}, {7}}, [](const Ts& x) { return Ts{mul(x[0], x[1])}; }});
   c.push_back({"scale", {{3, 11}}, [](const Ts& x) { return Ts{scale(x[0], -1.7f)}; }});
+  // Sizes that are multiples of 4: the Vulkan kernels' vec4 variants.
+  c.push_back({"add_vec4", {{4, 6}, {4, 6}}, [](const Ts& x) { return Ts{add(x[0], x[1])}; }});
+  c.push_back({"mul_broadcast_vec4", {{3, 8}, {8}}, [](const Ts& x) { return Ts{mul(x[0], x[1])}; }});
+  c.push_back({"gelu_vec4", {{4, 6}}, [](const Ts& x) { return Ts{gelu(x[0])}; }, 3.0});
   c.push_back(unary("relu", [](const Tensor& t) { return relu(t); }));
   c.push_back(unary("leaky_relu", [](const Tensor& t) { return leaky_relu(t, 0.2f); }));
   c.push_back(unary("gelu", [](const Tensor& t) { return gelu(t); }, 3.0));
@@ -154,6 +158,14 @@ std::vector<OpCase> op_cases() {
   c.push_back({"gather_rows", {{7, 5}}, [](const Ts& x) {
                  const std::vector<int32_t> idx{3, 0, 3, 6, 1, 3};
                  return Ts{gather_rows(x[0], idx)};
+               }});
+  c.push_back({"gather_rows_vec4", {{7, 8}}, [](const Ts& x) {
+                 const std::vector<int32_t> idx{6, 0, 2, 2, 5};
+                 return Ts{gather_rows(x[0], idx)};
+               }});
+  c.push_back({"scatter_max_odd_channels", {{9, 3}}, [](const Ts& x) {
+                 const std::vector<int32_t> g{0, 2, 2, -1, 0, 1, 2, 0, 1};
+                 return Ts{scatter_rows(x[0], g, 4, ScatterMode::Max)};
                }});
   c.push_back({"scatter_max", {{9, 4}}, [](const Ts& x) {
                  const std::vector<int32_t> g{0, 2, 2, -1, 0, 1, 2, 0, 1};

@@ -39,6 +39,11 @@ void VulkanKernels::scatter_rows(bool max, const Tensor& x, const Tensor& offset
                                  int64_t G, int64_t C) {
   struct { uint32_t G, C, x_off, o_off, m_off, y_off, a_off, is_max; } p{
       u32(G), u32(C), off(x), off(offsets), off(members), off(y), off(argmax), max ? 1u : 0u};
+  if (p.C % 4 == 0 && p.x_off % 4 == 0 && p.y_off % 4 == 0 && p.a_off % 4 == 0) {  // vec4 rows
+    const decltype(p) p4{p.G, p.C / 4, p.x_off / 4, p.o_off, p.m_off, p.y_off / 4, p.a_off / 4, p.is_max};
+    run_1d<shaders::nn_scatter_rows_vec4>(x, {rd(x), rd(offsets), rd(members), wr(y), wr(argmax)}, p4, G * (C / 4), 64);
+    return;
+  }
   run_1d<shaders::nn_scatter_rows>(x, {rd(x), rd(offsets), rd(members), wr(y), wr(argmax)}, p, G * C, 64);
 }
 
