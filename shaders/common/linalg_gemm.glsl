@@ -21,6 +21,11 @@ layout(constant_id = 3) const int KU = 1;  // k4 steps per loop iteration
 // Multiplies the activation's output (GemmDesc::act_scale: TF.js's hard swish constant); a
 // specialization constant, so the usual 1 costs nothing.
 layout(constant_id = 4) const float ACT_SCALE = 1.0;
+// The epilogue's choices are specialization constants too: a CPU device (lavapipe) would run
+// every side of a branch on a push constant for every output, the tanh of GELU included.
+layout(constant_id = 5) const int ACT = 0;         // 0 none, 1 ReLU, 2 GELU (tanh), 3 hard swish
+layout(constant_id = 6) const int BIAS_MODE = 0;   // 0 none, 1 per row, 2 per column
+layout(constant_id = 7) const bool ACCUMULATE = false;  // beta != 0: C is read
 
 layout(set = 0, binding = 2) buffer COut { float C[]; };
 layout(set = 0, binding = 3) readonly buffer BiasIn { float bias[]; };
@@ -31,17 +36,17 @@ layout(push_constant) uniform Params {
   int offA4, offB4, offC, offBias;
   int strideA4, strideB4, strideC, strideBias;
   float alpha, beta;
-  int bias_mode;  // 0 none, 1 per row, 2 per column
-  int act;        // 0 none, 1 ReLU, 2 GELU (tanh), 3 hard swish
+  int bias_mode;  // as BIAS_MODE (kept for the block's layout)
+  int act;        // as ACT
 #ifdef GEMM_EXTRA_PARAMS
   GEMM_EXTRA_PARAMS
 #endif
 } p;
 
 float activate(float x) {
-  if (p.act == 1) return ACT_SCALE * max(x, 0.0);
-  if (p.act == 2) return ACT_SCALE * 0.5 * x * (1.0 + tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
-  if (p.act == 3) return ACT_SCALE * (x * clamp(x + 3.0, 0.0, 6.0) / 6.0);
+  if (ACT == 1) return ACT_SCALE * max(x, 0.0);
+  if (ACT == 2) return ACT_SCALE * 0.5 * x * (1.0 + tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
+  if (ACT == 3) return ACT_SCALE * (x * clamp(x + 3.0, 0.0, 6.0) / 6.0);
   return x;
 }
 
@@ -99,9 +104,9 @@ void main() {
         if (n >= p.N) break;
         const int idx = c_base + m * p.ldc + n;
         float v = p.alpha * acc[i][j][c];
-        if (p.beta != 0.0) v += p.beta * C[idx];
-        if (p.bias_mode == 1) v += bias[bias_base + m];
-        else if (p.bias_mode == 2) v += bias[bias_base + n];
+        if (ACCUMULATE) v += p.beta * C[idx];
+        if (BIAS_MODE == 1) v += bias[bias_base + m];
+        else if (BIAS_MODE == 2) v += bias[bias_base + n];
         C[idx] = activate(v);
       }
     }

@@ -149,7 +149,8 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
       {bias_base, 0, Access::Read, BindAs::StorageBuffer},
   };
   const Kernel kernel{texel ? "linalg/gemm_texel" : "linalg/gemm_storage",
-                      {tile.lanes, tile.tm, tile.tn4, tile.ku, std::bit_cast<uint32_t>(d.act_scale)}};
+                      {tile.lanes, tile.tm, tile.tn4, tile.ku, std::bit_cast<uint32_t>(d.act_scale), uint32_t(d.act),
+                       uint32_t(d.bias), d.beta != 0.f ? 1u : 0u}};
   const uint32_t gx = uint32_t(ceil_div(N4, tile.lanes * tile.tn4)), gy = uint32_t(ceil_div(d.M, tile.tm));
   ctx.dispatch(kernel, bindings, &push, sizeof push, gx, gy, uint32_t(d.batch));
 }

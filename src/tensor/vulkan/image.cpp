@@ -76,7 +76,8 @@ bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tens
   // 8 lanes, 16 output channels x 8 pixels per invocation, K unrolled twice (as the GEMM).
   constexpr uint32_t lanes = 8, tm = 16, tn4 = 2, ku = 2;
   const uint32_t gx = u32((p.N4 + lanes * tn4 - 1) / (lanes * tn4)), gy = u32((Cout + tm - 1) / tm);
-  dispatch<shaders::nn_conv2d_implicit>(x, {lanes, tm, tn4, ku, std::bit_cast<uint32_t>(g.act_scale)}, {rd(w), rd(x), wr(y), rd(bias)}, p,
+  dispatch<shaders::nn_conv2d_implicit>(x, {lanes, tm, tn4, ku, std::bit_cast<uint32_t>(g.act_scale), uint32_t(g.act),
+                                            uint32_t(p.bias_mode), 0u}, {rd(w), rd(x), wr(y), rd(bias)}, p,
                                         gx, gy, u32(g.N));
   return true;
 }
