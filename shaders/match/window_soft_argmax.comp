@@ -5,18 +5,21 @@
 // mode 0: forward (y, centre); mode 1: backward (gs from gy, using the saved centre and y).
 #include "nn_common.glsl"
 layout(local_size_x = 16) in;
+// A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
+// of the branch for every invocation.
+layout(constant_id = 0) const uint MODE = 0;
 layout(std430, binding = 0) readonly buffer S { REAL s[]; };
 layout(std430, binding = 1) buffer Y { REAL y[]; };
 layout(std430, binding = 2) buffer Ctr { int centre[]; };
 layout(std430, binding = 3) readonly buffer GY { REAL gy[]; };
 layout(std430, binding = 4) writeonly buffer GS { REAL gs[]; };
-layout(push_constant) uniform P { uint M, H, W, radius, s_off, y_off, c_off, gy_off, gs_off, mode; float inv_t; } p;
+layout(push_constant) uniform P { uint M, H, W, radius, s_off, y_off, c_off, gy_off, gs_off; float inv_t; } p;
 void main() {
   uint m = flat_index();
   if (m >= p.M) return;
   uint base = p.s_off + m * p.H * p.W;
   uint at = 0u;
-  if (p.mode == 0u) {
+  if (MODE == 0u) {
     float best = LOAD(s[base]);
     for (uint i = 1u; i < p.H * p.W; ++i) {
       float v = LOAD(s[base + i]);
@@ -38,7 +41,7 @@ void main() {
       su += e * float(xx);
       sv += e * float(yy);
     }
-  if (p.mode == 0u) {
+  if (MODE == 0u) {
     y[p.y_off + 2u * m] = STORE(su / z);
     y[p.y_off + 2u * m + 1u] = STORE(sv / z);
     return;

@@ -5,14 +5,17 @@
 // dp = scale * p * (dp - rowdot).
 #include "nn_common.glsl"
 layout(local_size_x = 64) in;
+// A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
+// of the branch for every invocation.
+layout(constant_id = 0) const uint MODE = 0;
 layout(std430, binding = 0) readonly buffer Pr { REAL prob[]; };
 layout(std430, binding = 1) buffer DP { REAL dp[]; };
 layout(std430, binding = 2) readonly buffer O { REAL o[]; };
 layout(std430, binding = 3) readonly buffer GO { REAL go[]; };
 layout(std430, binding = 4) buffer RD { REAL rowdot[]; };
-layout(push_constant) uniform P { uint H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off, mode; float scale; } p;
+layout(push_constant) uniform P { uint H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off; float scale; } p;
 void main() {
-  if (p.mode == 0u) {
+  if (MODE == 0u) {
     uint r = flat_index();
     if (r >= p.H * p.Lq) return;
     uint h = r / p.Lq, i = r % p.Lq;

@@ -4,15 +4,18 @@
 // mode 1: gw, one weight tap per invocation, summed over batch and output pixels.
 #include "nn_common.glsl"
 layout(local_size_x = 64) in;
+// A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
+// of the branch for every invocation.
+layout(constant_id = 0) const uint MODE = 0;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) readonly buffer Wt { REAL w[]; };
 layout(std430, binding = 2) readonly buffer GY { REAL gy[]; };
 layout(std430, binding = 3) writeonly buffer GX { REAL gx[]; };
 layout(std430, binding = 4) writeonly buffer GW { REAL gw[]; };
-layout(push_constant) uniform P { uint N, C, H, W, kh, kw, stride, pad, Ho, Wo, x_off, w_off, gy_off, gx_off, gw_off, mode; } p;
+layout(push_constant) uniform P { uint N, C, H, W, kh, kw, stride, pad, Ho, Wo, x_off, w_off, gy_off, gx_off, gw_off; } p;
 void main() {
   uint e = flat_index();
-  if (p.mode == 0u) {
+  if (MODE == 0u) {
     if (e >= p.N * p.C * p.H * p.W) return;
     uint xx = e % p.W, y = (e / p.W) % p.H, nc = e / (p.W * p.H), c = nc % p.C;
     float acc = 0.0;

@@ -3,6 +3,9 @@
 // LayerNorm backward. mode 0: gx per row; mode 1: ggamma, gbeta per column (sums over rows).
 #include "nn_common.glsl"
 layout(local_size_x = 64) in;
+// A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
+// of the branch for every invocation.
+layout(constant_id = 0) const uint MODE = 0;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) readonly buffer G { REAL gamma[]; };
 layout(std430, binding = 2) readonly buffer M { REAL mean_in[]; };
@@ -11,10 +14,10 @@ layout(std430, binding = 4) readonly buffer GY { REAL gy[]; };
 layout(std430, binding = 5) writeonly buffer GX { REAL gx[]; };
 layout(std430, binding = 6) writeonly buffer GG { REAL ggamma[]; };
 layout(std430, binding = 7) writeonly buffer GB { REAL gbeta[]; };
-layout(push_constant) uniform P { uint rows, cols, x_off, g_off, m_off, r_off, gy_off, gx_off, gg_off, gb_off, mode; } p;
+layout(push_constant) uniform P { uint rows, cols, x_off, g_off, m_off, r_off, gy_off, gx_off, gg_off, gb_off; } p;
 void main() {
   uint i = flat_index();
-  if (p.mode == 0u) {
+  if (MODE == 0u) {
     if (i >= p.rows) return;
     float mu = LOAD(mean_in[p.m_off + i]), rs = LOAD(rstd_in[p.r_off + i]);
     uint xb = p.x_off + i * p.cols, gb = p.gy_off + i * p.cols;

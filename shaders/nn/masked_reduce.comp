@@ -6,11 +6,14 @@
 // nothing is kept). Nothing kept gives 0.
 #include "nn_common.glsl"
 layout(local_size_x = 64) in;
+// A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
+// of the branch for every invocation.
+layout(constant_id = 0) const uint OP = 0;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) readonly buffer M { int mask[]; };
 layout(std430, binding = 2) writeonly buffer Y { REAL y[]; };
 layout(std430, binding = 3) writeonly buffer A { int aux[]; };
-layout(push_constant) uniform P { uint outer, n, inner, x_off, m_off, y_off, a_off, op, mask_broadcast; } p;
+layout(push_constant) uniform P { uint outer, n, inner, x_off, m_off, y_off, a_off, mask_broadcast; } p;
 void main() {
   uint oi = flat_index();
   if (oi >= p.outer * p.inner) return;
@@ -23,14 +26,14 @@ void main() {
   for (uint k = 0u; k < p.n; ++k) {
     if (mask[p.m_off + mbase + k * mstep] == 0) continue;
     float v = LOAD(x[p.x_off + base + k * p.inner]);
-    if (p.op == 2u) {
+    if (OP == 2u) {
       if (at < 0 || v > acc) { acc = v; at = int(k); }
     } else {
       acc += v;
       ++count;
     }
   }
-  if (p.op == 1u && count > 0) acc /= float(count);
+  if (OP == 1u && count > 0) acc /= float(count);
   y[p.y_off + oi] = STORE(acc);
-  aux[p.a_off + oi] = p.op == 2u ? at : count;
+  aux[p.a_off + oi] = OP == 2u ? at : count;
 }

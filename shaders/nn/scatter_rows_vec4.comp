@@ -4,18 +4,21 @@
 // offsets are multiples of 4 (see binary_vec4.comp for why).
 #include "nn_common.glsl"
 layout(local_size_x = 64) in;
+// A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
+// of the branch for every invocation.
+layout(constant_id = 0) const uint IS_MAX = 0;
 layout(std430, binding = 0) readonly buffer X { vec4 x[]; };
 layout(std430, binding = 1) readonly buffer Off { int offsets[]; };
 layout(std430, binding = 2) readonly buffer Mem { int members[]; };
 layout(std430, binding = 3) writeonly buffer Y { vec4 y[]; };
 layout(std430, binding = 4) writeonly buffer A { ivec4 argmax[]; };
-layout(push_constant) uniform P { uint G, C4, x_off4, o_off, m_off, y_off4, a_off4, is_max; } p;
+layout(push_constant) uniform P { uint G, C4, x_off4, o_off, m_off, y_off4, a_off4; } p;
 void main() {
   uint e = flat_index();
   if (e >= p.G * p.C4) return;
   uint g = e / p.C4, c = e % p.C4;
   int b = offsets[p.o_off + g], en = offsets[p.o_off + g + 1u];
-  if (p.is_max != 0u) {
+  if (IS_MAX != 0u) {
     vec4 best = vec4(0.0);
     ivec4 at = ivec4(-1);
     for (int k = b; k < en; ++k) {

@@ -59,9 +59,9 @@ bool VulkanKernels::attention_backward(const Tensor& q, const Tensor& k, const T
     const Tensor ob = o.view({o.numel()}).rows(b * Lq * C, (b + 1) * Lq * C);
     const Tensor gb = go.view({go.numel()}).rows(b * Lq * C, (b + 1) * Lq * C);
     const Tensor rb = rowdot.rows(b * H * Lq, (b + 1) * H * Lq);
-    struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off, mode; float scale; } pr{
-        u32(H), u32(Lq), u32(Lk), u32(D), off(ob), off(ob), off(ob), off(gb), off(rb), 0u, scale};
-    run_1d<shaders::nn_attention_dscores>(ob, {rd(ob), rw(rb), rd(ob), rd(gb), rw(rb)}, pr, H * Lq, 64);
+    struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off; float scale; } pr{
+        u32(H), u32(Lq), u32(Lk), u32(D), off(ob), off(ob), off(ob), off(gb), off(rb), scale};
+    run_1d<shaders::nn_attention_dscores>(ob, {rd(ob), rw(rb), rd(ob), rd(gb), rw(rb)}, pr, H * Lq, 64, {0u});
   }
   struct Push {
     uint32_t Lq, Lk, H, C, q_off4, k_off4, v_off4, go_off4, l_off, rd_off, glog_off, nl, out_off, out2_off;
@@ -104,13 +104,13 @@ void VulkanKernels::attention_dscores(const Tensor& prob, const Tensor& dp, cons
                                       const Tensor& go, int64_t H, int64_t Lq, int64_t Lk,
                                       int64_t D, float scale) {
   Tensor rowdot = Tensor::empty(prob.backend(), {H * Lq});
-  struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off, mode; float scale; } p{
-      u32(H), u32(Lq), u32(Lk), u32(D), off(prob), off(dp), off(o), off(go), off(rowdot), 0u, scale};
-  run_1d<shaders::nn_attention_dscores>(prob, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, H * Lq, 64);
-  p.mode = 1u;
+  struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off; float scale; } p{
+      u32(H), u32(Lq), u32(Lk), u32(D), off(prob), off(dp), off(o), off(go), off(rowdot), scale};
+  // Mode 0: the row dot products; mode 1: the score gradients.
+  run_1d<shaders::nn_attention_dscores>(prob, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, H * Lq, 64, {0u});
   uint32_t gx, gy, gz;
   row_grid(H * Lq, Lk, gx, gy, gz);
-  dispatch<shaders::nn_attention_dscores>(prob, {}, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, gx, gy,
+  dispatch<shaders::nn_attention_dscores>(prob, {1u}, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, gx, gy,
                                           gz);
 }
 

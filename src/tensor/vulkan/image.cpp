@@ -111,13 +111,13 @@ void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tenso
 void VulkanKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy,
                                             const Tensor& gx, const Tensor& gw,
                                             const ConvGeom& g) {
-  struct { GeomPush g; uint32_t x_off, w_off, gy_off, gx_off, gw_off, mode; } p{
-      geom(g), off(x), off(w), off(gy), off(gx), off(gw), 0u};
+  struct { GeomPush g; uint32_t x_off, w_off, gy_off, gx_off, gw_off; } p{
+      geom(g), off(x), off(w), off(gy), off(gx), off(gw)};
+  // Mode 0: the input gradient per input pixel; mode 1: the weight gradient.
   run_1d<shaders::nn_depthwise_conv_backward>(x, {rd(x), rd(w), rd(gy), wr(gx), wr(gw)}, p,
-                                              g.N * g.C * g.H * g.W, 64);
-  p.mode = 1u;
+                                              g.N * g.C * g.H * g.W, 64, {0u});
   run_1d<shaders::nn_depthwise_conv_backward>(x, {rd(x), rd(w), rd(gy), wr(gx), wr(gw)}, p,
-                                              g.C * g.kh * g.kw, 64);
+                                              g.C * g.kh * g.kw, 64, {1u});
 }
 
 void VulkanKernels::max_pool2x2(const Tensor& x, const Tensor& y, const Tensor& idx, int64_t P,
