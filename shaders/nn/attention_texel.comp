@@ -12,6 +12,7 @@ layout(constant_id = 0) const uint HEAD_DIM = 64;
 const uint D4 = HEAD_DIM / 4u;
 const uint QB = 6u;     // queries per invocation
 const uint LANES = 8u;  // invocations per workgroup (one lavapipe subgroup)
+const uint KB = 4u;     // keys per block of the online softmax
 layout(std430, binding = 0) readonly buffer Q { REAL q[]; };
 layout(set = 0, binding = 1) uniform samplerBuffer K;
 layout(set = 0, binding = 2) uniform samplerBuffer V;
@@ -38,9 +39,46 @@ void main() {
   }
   int kbase = int(p.k_off4 + b * p.Lk * C4 + h * D4);
   int vbase = int(p.v_off4 + b * p.Lk * C4 + h * D4);
-  // One key at a time with constant-bound inner loops: after unrolling every array index is a
-  // constant, so nothing is addressed indirectly (indirect per-lane arrays are slow on CPUs).
-  for (uint j = 0u; j < p.Lk; ++j) {
+  // KB keys at a time with constant-bound inner loops: after unrolling every array index is a
+  // constant, so nothing is addressed indirectly (indirect per-lane arrays are slow on CPUs), and
+  // the running maximum, its correction exp and the rescaling of acc happen once per block.
+  uint j = 0u;
+  for (; j + KB <= p.Lk; j += KB) {
+    float sc[QB][KB];
+    for (uint t = 0u; t < KB; ++t) {
+      int kb = kbase + int((j + t) * C4);
+      vec4 s4[QB];
+      for (uint r = 0u; r < QB; ++r) s4[r] = vec4(0.0);
+      for (uint d = 0u; d < D4; ++d) {
+        vec4 kt = texelFetch(K, kb + int(d));
+        for (uint r = 0u; r < QB; ++r) s4[r] += qv[r][d] * kt;
+      }
+      for (uint r = 0u; r < QB; ++r) sc[r][t] = s4[r].x + s4[r].y + s4[r].z + s4[r].w;
+    }
+    float e[QB][KB], corr[QB];
+    for (uint r = 0u; r < QB; ++r) {
+      float mn = m[r];
+      for (uint t = 0u; t < KB; ++t) mn = max(mn, sc[r][t]);
+      corr[r] = exp(m[r] - mn);
+      float sum = 0.0;
+      for (uint t = 0u; t < KB; ++t) {
+        e[r][t] = exp(sc[r][t] - mn);
+        sum += e[r][t];
+      }
+      l[r] = l[r] * corr[r] + sum;
+      m[r] = mn;
+    }
+    for (uint r = 0u; r < QB; ++r)
+      for (uint d = 0u; d < D4; ++d) acc[r][d] *= corr[r];
+    for (uint t = 0u; t < KB; ++t) {
+      int vb = vbase + int((j + t) * C4);
+      for (uint d = 0u; d < D4; ++d) {
+        vec4 vt = texelFetch(V, vb + int(d));
+        for (uint r = 0u; r < QB; ++r) acc[r][d] += e[r][t] * vt;
+      }
+    }
+  }
+  for (; j < p.Lk; ++j) {  // the last Lk % KB keys, one at a time
     int kb = kbase + int(j * C4);
     vec4 s4[QB];
     for (uint r = 0u; r < QB; ++r) s4[r] = vec4(0.0);
