@@ -166,6 +166,31 @@ TEST(Ops, Pad2dPlacesTheInputAndZerosTheBorder) {
   EXPECT_THROW(pad2d(x, -1, 0, 0, 0), Error);
 }
 
+// 2 flops per multiply-add of GEMMs, convolutions and attention; an inner count adds to the outer.
+TEST(Ops, FlopCountCountsMultiplyAddsAndNests) {
+  cpu::CpuBackend be(1);
+  NoGradGuard ng;
+  const Tensor a = Tensor::full(be, {3, 4}, 0.5), b = Tensor::full(be, {4, 5}, 0.25);
+  const Tensor x = Tensor::full(be, {1, 2, 6, 5}, 1.0), w = Tensor::full(be, {3, 2, 3, 3}, 0.1);
+  const Tensor dw = Tensor::full(be, {2, 1, 3, 3}, 0.1);
+  const Tensor q = Tensor::full(be, {1, 7, 8}, 0.1), k = Tensor::full(be, {1, 9, 8}, 0.2);
+  FlopCount outer;
+  matmul(a, b);
+  EXPECT_EQ(outer.flops(), 2.0 * 3 * 5 * 4);
+  {
+    FlopCount inner;
+    conv2d(x, w, Tensor(), 1, 1);  // 3 x (2*3*3) x (6*5)
+    EXPECT_EQ(inner.flops(), 2.0 * 3 * 18 * 30);
+  }
+  EXPECT_EQ(outer.flops(), 2.0 * 3 * 5 * 4 + 2.0 * 3 * 18 * 30);
+  FlopCount depthwise;
+  depthwise_conv2d(x, dw, Tensor(), 1, 1);  // 2 x 6 x 5 outputs, 9 taps
+  EXPECT_EQ(depthwise.flops(), 2.0 * 60 * 9);
+  FlopCount att;
+  attention(q, k, k, 2);  // q.k and p.v: 2 heads x 7 x 9 x 4, twice
+  EXPECT_EQ(att.flops(), 4.0 * 2 * 7 * 9 * 4);
+}
+
 // Extra padding after the input equals convolving an explicitly padded copy (TF 'SAME').
 TEST(Ops, ConvExtraPaddingEqualsAPaddedCopy) {
   cpu::CpuBackend be(1);
