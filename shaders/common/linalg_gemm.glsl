@@ -13,6 +13,7 @@
 // run along N and lane l owns texel columns base + l + LANES*j, so the A addresses are the same
 // for every lane (llvmpipe keeps them scalar) and each j reads LANES consecutive B texels.
 #extension GL_EXT_control_flow_attributes : enable
+#include "nn_activation.glsl"
 
 layout(local_size_x_id = 0, local_size_y = 1, local_size_z = 1) in;
 layout(constant_id = 1) const int TM = 8;
@@ -46,7 +47,7 @@ layout(push_constant) uniform Params {
 float activate(float x) {
   if (ACT == 1) return ACT_SCALE * max(x, 0.0);
   if (ACT == 2) return ACT_SCALE * 0.5 * x * (1.0 + tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
-  if (ACT == 3) return ACT_SCALE * (x * clamp(x + 3.0, 0.0, 6.0) / 6.0);
+  if (ACT == 3) return ACT_SCALE * hard_swish(x);
   return x;
 }
 

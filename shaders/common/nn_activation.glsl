@@ -7,13 +7,16 @@ const uint OP_SCALE = 0u, OP_RELU = 1u, OP_LEAKY = 2u, OP_GELU = 3u, OP_SIGMOID 
 // tanh that stays finite for large arguments on every implementation.
 float safe_tanh(float u) { return tanh(clamp(u, -15.0, 15.0)); }
 
+// Hard swish (MobileNetV3), shared with the GEMM epilogue and the depthwise kernel.
+float hard_swish(float x) { return x * clamp(x + 3.0, 0.0, 6.0) / 6.0; }
+
 float act_forward(uint op, float a, float x) {
   if (op == OP_SCALE) return a * x;
   if (op == OP_RELU) return max(x, 0.0);
   if (op == OP_LEAKY) return x > 0.0 ? x : a * x;
   if (op == OP_GELU) return 0.5 * x * (1.0 + safe_tanh(0.7978845608028654 * (x + 0.044715 * x * x * x)));
   if (op == OP_SIGMOID) return 1.0 / (1.0 + exp(-x));
-  if (op == OP_HSWISH) return x * clamp(x + 3.0, 0.0, 6.0) / 6.0;
+  if (op == OP_HSWISH) return hard_swish(x);
   if (op == OP_EXP) return exp(x);
   if (op == OP_LOG) return log(x);
   return clamp(x + 3.0, 0.0, 6.0) / 6.0;  // OP_HSIGMOID

@@ -7,6 +7,7 @@
 // output costs ((OC - 1) * S + KW) * S / OC loads instead of KH * KW (2 instead of 9 for 3x3,
 // stride 1, OC = 2). has_bias = 0: no bias. ACT: the activation applied before the store.
 #include "nn_common.glsl"
+#include "nn_activation.glsl"
 layout(local_size_x = 64) in;
 layout(constant_id = 0) const uint KH = 3;
 layout(constant_id = 1) const uint KW = 3;
@@ -65,7 +66,7 @@ void main() {
       for (uint i = 0u; i < KH; ++i)
         for (uint j = 0u; j < KW; ++j) acc += wt[i * KW + j] * win[i][k * S + j];
       if (ACT == 1u) acc = ACT_SCALE * max(acc, 0.0);
-      if (ACT == 3u) acc = ACT_SCALE * (acc * clamp(acc + 3.0, 0.0, 6.0) / 6.0);
+      if (ACT == 3u) acc = ACT_SCALE * hard_swish(acc);
       if (ox0 + k < p.Wo) y[yb + oy * p.Wo + k] = STORE(acc);
     }
   }

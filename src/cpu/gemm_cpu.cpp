@@ -65,7 +65,7 @@ void one_product(const GemmDesc& d, const float* a, const float* b, float* c, co
       else if (d.act == Activation::GELU)
         v = gelu_tanh(v);
       else if (d.act == Activation::HardSwish)
-        v = v * std::clamp(v + 3.f, 0.f, 6.f) / 6.f;
+        v = hard_swish_value(v);
       if (d.act != Activation::None) v *= d.act_scale;
       row[n] = v;
     }

@@ -3,6 +3,7 @@
 //   C[b] = act( alpha * op(A[b]) * op(B[b]) + beta * C[b] + bias[b] )
 // All matrices are fp32 and row-major with leading dimensions (elements between rows).
 // op(A) is M x K, op(B) is K x N, C is M x N. With trans_a, A is stored K x M (and so on).
+#include <algorithm>
 #include <cstdint>
 #include <string>
 
@@ -38,6 +39,13 @@ struct GemmDesc {
   // Throws trafficloc::Error on an inconsistent description.
   void validate() const;
 };
+
+// Hard swish x * relu6(x + 3) / 6 (MobileNetV3), the one host formula (the shaders' is
+// hard_swish in shaders/common/nn_activation.glsl).
+template <class T>
+inline T hard_swish_value(T x) {
+  return x * std::clamp(x + T(3), T(0), T(6)) / T(6);
+}
 
 // GELU with the tanh approximation, the same formula in the shaders and the CPU backend.
 inline float gelu_tanh(float x) {

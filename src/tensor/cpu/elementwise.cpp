@@ -29,7 +29,7 @@ T unary_forward(UnaryOp op, T a, T x) {
     case UnaryOp::Sigmoid:
       return T(1) / (T(1) + std::exp(-x));
     case UnaryOp::HardSwish:
-      return x * std::min(std::max(x + T(3), T(0)), T(6)) / T(6);
+      return hard_swish_value(x);
     case UnaryOp::HardSigmoid:
       return std::min(std::max(x + T(3), T(0)), T(6)) / T(6);
     case UnaryOp::Exp:

@@ -37,7 +37,7 @@ void gemm_f64(const GemmDesc& d, const Tensor& a, const Tensor& b, const Tensor&
     }
     if (d.act == Activation::ReLU) prod = prod.cwiseMax(0.0);
     if (d.act == Activation::HardSwish)
-      prod = prod.unaryExpr([](double x) { return x * std::clamp(x + 3.0, 0.0, 6.0) / 6.0; });
+      prod = prod.unaryExpr([](double x) { return hard_swish_value(x); });
     if (d.act != Activation::None) prod *= double(d.act_scale);
     if (d.act == Activation::GELU) {
       prod = prod.unaryExpr(

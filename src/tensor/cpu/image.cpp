@@ -139,7 +139,7 @@ void CpuKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tensor& 
         if (g.act == Activation::ReLU)
           for (int64_t ox = 0; ox < g.Wo; ++ox) orow[ox] = s * std::max(orow[ox], T(0));
         else if (g.act == Activation::HardSwish)
-          for (int64_t ox = 0; ox < g.Wo; ++ox) orow[ox] = s * (orow[ox] * std::clamp(orow[ox] + T(3), T(0), T(6)) / T(6));
+          for (int64_t ox = 0; ox < g.Wo; ++ox) orow[ox] = s * hard_swish_value(orow[ox]);
       }
     });
   });
