@@ -13,6 +13,7 @@
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/io/dataset.hpp"
+#include "trafficloc/pose/results_table.hpp"
 
 namespace trafficloc::localize {
 
@@ -138,12 +139,11 @@ std::string camera_groups_markdown(const std::vector<CameraGroup>& groups) {
   std::ostringstream md;
   md << "| split | camera height (m) | pitch (deg) | images | RR (%) | no pose | median RRE euler (deg) | median RTE (m) |\n"
         "|---|---:|---:|---:|---:|---:|---:|---:|\n";
-  char line[256];
   for (const CameraGroup& g : groups) {
     const SplitSummary& s = g.summary;
-    std::snprintf(line, sizeof line, "| %s | %.2f | %.1f | %d | %.1f | %d | %.2f | %.2f |\n", s.split.c_str(), g.height_m,
-                  g.pitch_deg, s.images, 100 * s.registration_recall, s.failures, s.rre_euler_deg.median, s.rte_m.median);
-    md << line;
+    md << "| " << s.split << " | " << format_fixed(g.height_m, 2) << " | " << format_fixed(g.pitch_deg, 1) << " | "
+       << s.images << " | " << format_fixed(100 * s.registration_recall, 1) << " | " << s.failures << " | "
+       << format_fixed(s.rre_euler_deg.median, 2) << " | " << format_fixed(s.rte_m.median, 2) << " |\n";
   }
   return md.str();
 }

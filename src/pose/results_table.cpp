@@ -1,6 +1,6 @@
 #include "trafficloc/pose/results_table.hpp"
 
-#include <cstdio>
+#include <iomanip>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -9,16 +9,17 @@
 #include "trafficloc/core/error.hpp"
 
 namespace trafficloc {
-namespace {
 
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
+std::string format_fixed(double v, int digits) {
+  std::ostringstream os;
+  os << std::fixed << std::setprecision(digits) << v;
+  return os.str();
 }
 
+namespace {
+
 std::string bucket_name(const AccuracyBucket& b) {
-  return fixed(b.max_rre_deg, 0) + "deg/" + fixed(b.max_rte_m, 2) + "m";
+  return format_fixed(b.max_rre_deg, 0) + "deg/" + format_fixed(b.max_rte_m, 2) + "m";
 }
 
 }  // namespace
@@ -34,12 +35,12 @@ std::string results_table_markdown(const std::vector<SplitSummary>& splits) {
   os << "|\n";
   for (const auto& s : splits) {
     os << "| " << s.split << " | " << s.images << " | " << s.failures << " | "
-       << fixed(100 * s.registration_recall, 1) << " | " << fixed(s.rre_euler_deg.median, 3)
-       << " | " << fixed(s.rre_geodesic_deg.median, 3) << " | " << fixed(s.rte_m.median, 3)
-       << " | " << fixed(s.centre_error_m.median, 3) << " | " << fixed(s.rre_euler_deg.mean, 3)
-       << " | " << fixed(s.rte_m.mean, 3);
+       << format_fixed(100 * s.registration_recall, 1) << " | " << format_fixed(s.rre_euler_deg.median, 3)
+       << " | " << format_fixed(s.rre_geodesic_deg.median, 3) << " | " << format_fixed(s.rte_m.median, 3)
+       << " | " << format_fixed(s.centre_error_m.median, 3) << " | " << format_fixed(s.rre_euler_deg.mean, 3)
+       << " | " << format_fixed(s.rte_m.mean, 3);
     for (std::size_t b = 0; b < buckets.size(); ++b)
-      os << " | " << fixed(b < s.bucket_fraction.size() ? 100 * s.bucket_fraction[b] : 0.0, 1);
+      os << " | " << format_fixed(b < s.bucket_fraction.size() ? 100 * s.bucket_fraction[b] : 0.0, 1);
     os << " |\n";
   }
   if (!splits.empty())

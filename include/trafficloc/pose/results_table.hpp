@@ -7,6 +7,9 @@
 
 namespace trafficloc {
 
+// v with `digits` digits after the point ("%.*f"), the numbers of the tables.
+std::string format_fixed(double v, int digits);
+
 std::string results_table_markdown(const std::vector<SplitSummary>& splits);
 std::string results_table_json(const std::vector<SplitSummary>& splits);
 
