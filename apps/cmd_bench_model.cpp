@@ -252,6 +252,7 @@ int run_bench_model(const Args& args) {
                flag_option("json", "print JSON instead of a table"),
                flag_option("profile", "also print the Vulkan kernels of each stage (one profiled forward)")});
   if (!p.parse(args)) return 0;
+  if (p.has("json") && p.has("profile")) throw UsageError("--profile prints kernel tables and does not combine with --json");
   const int runs = p.get_int("runs");
   const auto backends = choice_list_value(p.get("backends"), "backends", {"cpu", "vulkan"});
   const auto presets = choice_list_value(p.get("presets"), "presets", {"edge", "paper"});
