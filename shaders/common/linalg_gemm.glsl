@@ -36,9 +36,7 @@ layout(push_constant) uniform Params {
   int lda4, ldb4, ldc;
   int offA4, offB4, offC, offBias;
   int strideA4, strideB4, strideC, strideBias;
-  float alpha, beta;
-  int bias_mode;  // as BIAS_MODE (kept for the block's layout)
-  int act;        // as ACT
+  float alpha, beta;  // beta is read only with ACCUMULATE
 #ifdef GEMM_EXTRA_PARAMS
   GEMM_EXTRA_PARAMS
 #endif

@@ -8,7 +8,7 @@ layout(set = 0, binding = 0) readonly buffer WIn { float w[]; };  // (Cout, K) r
 layout(set = 0, binding = 1) readonly buffer XIn { float x[]; };  // (N, Cin, H, W)
 
 // GEMM fields used: M = Cout, N = Ho*Wo, K4, N4, ldc = Ho*Wo, offA4 = weight offset (floats),
-// offB4 = input offset (floats), strideB4 = Cin*H*W, offC/strideC, offBias, bias_mode, act.
+// offB4 = input offset (floats), strideB4 = Cin*H*W, offC/strideC, offBias (bias mode and activation: specialization constants).
 #define GEMM_EXTRA_PARAMS int K, Cin, H, W, Wo, stride, pad, KH, KW;
 
 #define A_SETUP()                                               \

@@ -39,8 +39,7 @@ struct GemmPush {
   int32_t lda4, ldb4, ldc;
   int32_t offA4, offB4, offC, offBias;
   int32_t strideA4, strideB4, strideC, strideBias;
-  float alpha, beta;
-  int32_t bias_mode, act;
+  float alpha, beta;  // the bias mode and activation are specialization constants
 };
 static_assert(sizeof(GemmPush) <= 128);
 
@@ -130,8 +129,7 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
   BufferSlice bias_base = d.bias != BiasMode::None ? rebase(bias, bias_rem) : c_base;
   GemmPush push{int32_t(d.M), int32_t(d.N), int32_t(K4), int32_t(N4), A.ld4, B.ld4, int32_t(d.ldc_or_dense()),
                 A.offset4, B.offset4, int32_t(c_rem), int32_t(bias_rem), A.stride4, B.stride4,
-                int32_t(d.stride_c), int32_t(d.stride_bias), d.alpha, d.beta,
-                int32_t(d.bias), int32_t(d.act)};
+                int32_t(d.stride_c), int32_t(d.stride_bias), d.alpha, d.beta};
   if (d.K == 0) push.K4 = 0;
 
   if (d.K == 0) {

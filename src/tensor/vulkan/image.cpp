@@ -45,7 +45,6 @@ bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tens
   struct {
     int32_t M, N, K4, N4, lda4, ldb4, ldc, offA4, offB4, offC, offBias, strideA4, strideB4, strideC, strideBias;
     float alpha, beta;
-    int32_t bias_mode, act;
     int32_t K, Cin, H, W, Wo, stride, pad, KH, KW;
   } p{};
   const int64_t Cout = w.dim(0), K = g.C * g.kh * g.kw, P = g.Ho * g.Wo;
@@ -62,8 +61,6 @@ bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tens
   p.strideB4 = int32_t(u32(g.C * g.H * g.W));
   p.strideC = int32_t(u32(Cout * P));
   p.alpha = 1.f;
-  p.bias_mode = b.defined() ? 1 : 0;
-  p.act = int32_t(g.act);
   p.K = int32_t(u32(K));
   p.Cin = int32_t(g.C);
   p.H = int32_t(g.H);
@@ -77,7 +74,7 @@ bool VulkanKernels::conv2d_implicit(const Tensor& x, const Tensor& w, const Tens
   constexpr uint32_t lanes = 8, tm = 16, tn4 = 2, ku = 2;
   const uint32_t gx = u32((p.N4 + lanes * tn4 - 1) / (lanes * tn4)), gy = u32((Cout + tm - 1) / tm);
   dispatch<shaders::nn_conv2d_implicit>(x, {lanes, tm, tn4, ku, std::bit_cast<uint32_t>(g.act_scale), uint32_t(g.act),
-                                            uint32_t(p.bias_mode), 0u}, {rd(w), rd(x), wr(y), rd(bias)}, p,
+                                            b.defined() ? 1u : 0u, 0u}, {rd(w), rd(x), wr(y), rd(bias)}, p,
                                         gx, gy, u32(g.N));
   return true;
 }
