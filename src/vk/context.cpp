@@ -489,20 +489,7 @@ void Context::fill(const BufferSlice& dst, std::size_t bytes, uint32_t value) {
 }
 
 void Context::copy(const BufferSlice& src, const BufferSlice& dst, std::size_t bytes) {
-  auto& I = *impl_;
-  DeviceBuffer& s = I.device_buffer(src, "copy source");
-  DeviceBuffer& d = I.device_buffer(dst, "copy destination");
-  TL_CHECK(src.offset + bytes <= s.size_bytes() && dst.offset + bytes <= d.size_bytes(),
-           "vulkan copy: range overflows its buffer");
-  if (bytes == 0) return;
-  Batch& b = I.batch();
-  I.reference(b, s);
-  I.reference(b, d);
-  const std::size_t sb = s.block_offset() + src.offset, dbeg = d.block_offset() + dst.offset;
-  I.order({{Range{s.vk_buffer(), sb, sb + bytes}, false}, {Range{d.vk_buffer(), dbeg, dbeg + bytes}, true}});
-  VkBufferCopy region{sb, dbeg, bytes};
-  api().vkCmdCopyBuffer(b.cmd, s.vk_buffer(), d.vk_buffer(), 1, &region);
-  b.empty = false;
+  copy_rows(src, bytes, dst, bytes, 1, bytes);
 }
 
 void Context::copy_rows(const BufferSlice& src, std::size_t src_pitch, const BufferSlice& dst, std::size_t dst_pitch,
@@ -510,10 +497,11 @@ void Context::copy_rows(const BufferSlice& src, std::size_t src_pitch, const Buf
   auto& I = *impl_;
   DeviceBuffer& s = I.device_buffer(src, "copy source");
   DeviceBuffer& d = I.device_buffer(dst, "copy destination");
-  if (rows == 0 || row_bytes == 0) return;
-  const std::size_t src_span = (rows - 1) * src_pitch + row_bytes, dst_span = (rows - 1) * dst_pitch + row_bytes;
+  auto span = [&](std::size_t pitch) { return rows == 0 ? 0 : (rows - 1) * pitch + row_bytes; };
+  const std::size_t src_span = span(src_pitch), dst_span = span(dst_pitch);
   TL_CHECK(src.offset + src_span <= s.size_bytes() && dst.offset + dst_span <= d.size_bytes(),
-           "vulkan copy: rows overflow their buffer");
+           "vulkan copy: range overflows its buffer");
+  if (rows == 0 || row_bytes == 0) return;
   Batch& b = I.batch();
   I.reference(b, s);
   I.reference(b, d);
