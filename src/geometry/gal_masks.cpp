@@ -17,12 +17,15 @@ std::int8_t label(double value, double low, double up) {
 }  // namespace
 
 GalMasks gal_masks(const PatchGrid& grid, const Intrinsics& K, const Pose& T_cam_world,
-                   const std::vector<Eigen::Vector3f>& centres_world,
+                   const std::vector<Eigen::Vector3f>& centres_world, const std::vector<std::int8_t>& visible,
                    const GalThresholds& thresholds) {
   TL_CHECK(K.valid(), "gal_masks: invalid intrinsics");
   TL_CHECK(grid.count() > 0 && grid.stride > 0, "gal_masks: empty patch grid");
   TL_CHECK(thresholds.theta_low <= thresholds.theta_up && thresholds.d_low <= thresholds.d_up,
            "gal_masks: lower thresholds must not exceed upper ones");
+  TL_CHECK(thresholds.min_i2p_positives >= 0, "gal_masks: min_i2p_positives must be >= 0");
+  TL_CHECK(visible.size() == centres_world.size(),
+           "gal_masks: " << visible.size() << " visibility flags for " << centres_world.size() << " centres");
   GalMasks masks;
   masks.patches = grid.count();
   masks.centres = static_cast<int>(centres_world.size());
@@ -39,6 +42,8 @@ GalMasks gal_masks(const PatchGrid& grid, const Intrinsics& K, const Pose& T_cam
     const Eigen::Vector2d px = grid.centre_pixel(i);
     const Eigen::Vector3d ray =
         Eigen::Vector3d((px.x() - K.cx) / K.fx, (px.y() - K.cy) / K.fy, 1.0).normalized();
+    std::int8_t* i2p = &masks.i2p[std::size_t(i) * masks.centres];
+    int positives = 0;
     for (int j = 0; j < masks.centres; ++j) {
       const Eigen::Vector3d& p = centres_cam[j];
       const double norm = p.norm();
@@ -47,11 +52,15 @@ GalMasks gal_masks(const PatchGrid& grid, const Intrinsics& K, const Pose& T_cam
           norm > 0 ? std::acos(std::clamp(along / norm, -1.0, 1.0)) : 0.0;
       // Distance to the half-line: behind the camera the nearest point of the ray is O.
       const double distance = along > 0 ? (p - along * ray).norm() : norm;
-      masks.i2p[std::size_t(i) * masks.centres + j] =
-          label(angle, thresholds.theta_low, thresholds.theta_up);
+      i2p[j] = label(angle, thresholds.theta_low, thresholds.theta_up);
+      if (!visible[j] && i2p[j] == kGalPositive) i2p[j] = kGalIgnored;
+      positives += i2p[j] == kGalPositive;
       masks.p2i[std::size_t(j) * masks.patches + i] =
-          label(distance, thresholds.d_low, thresholds.d_up);
+          visible[j] ? label(distance, thresholds.d_low, thresholds.d_up) : kGalIgnored;
     }
+    if (positives < thresholds.min_i2p_positives)
+      for (int j = 0; j < masks.centres; ++j)
+        if (i2p[j] == kGalNegative) i2p[j] = kGalIgnored;
   }
   return masks;
 }

@@ -62,8 +62,9 @@ LossGrad gal_loss(const std::vector<double>& logits, int heads, const std::vecto
 }
 
 namespace {
-// Pairwise feature distances d = |f_a - f_b| = sqrt(2 - 2 f_a.f_b) of unit vectors; items
-// 0..k-1 are points, k..2k-1 patches.
+// Pairwise cosine distances d = 1 - f_a.f_b of unit vectors, in [0, 2] (the authors' code; the
+// Euclidean distance sqrt(2 - 2 cos) would make the margins far stricter and its gradient 1 / d
+// explode for near-duplicates). Items 0..k-1 are points, k..2k-1 patches.
 Eigen::MatrixXd pair_distances(const std::vector<double>& points, const std::vector<double>& patches, int channels) {
   const int k = int(points.size() / std::size_t(channels)), n = 2 * k;
   auto feature = [&](int i) { return i < k ? &points[std::size_t(i) * channels] : &patches[std::size_t(i - k) * channels]; };
@@ -72,7 +73,7 @@ Eigen::MatrixXd pair_distances(const std::vector<double>& points, const std::vec
     for (int b = a; b < n; ++b) {
       double s = 0;
       for (int c = 0; c < channels; ++c) s += feature(a)[c] * feature(b)[c];
-      d(a, b) = d(b, a) = std::sqrt(std::max(2 - 2 * s, 1e-12));
+      d(a, b) = d(b, a) = 1 - s;
     }
   return d;
 }
@@ -141,12 +142,15 @@ LossGrad contrastive_loss_with_weights(const std::vector<double>& points, const 
   }
   LossGrad r{0, std::vector<double>(2 * points.size(), 0.0)};
   if (anchors == 0) return r;
-  r.loss = total / anchors;
-  // d = sqrt(2 - 2 s): dd/ds = -1 / d; s_ab = f_a . f_b.
+  // Divided by gamma, as the authors do: softplus of gamma-scaled terms grows like gamma, and
+  // undivided this one loss would weigh about gamma times every other term.
+  const double scale = 1.0 / (anchors * o.gamma);
+  r.loss = total * scale;
+  // d = 1 - s: dd/ds = -1; s_ab = f_a . f_b.
   for (int a = 0; a < n; ++a)
     for (int b = 0; b < n; ++b) {
       if (dl_dd(a, b) == 0) continue;
-      const double g = dl_dd(a, b) / anchors * (-1.0 / d(a, b));
+      const double g = -dl_dd(a, b) * scale;
       double* ga = &r.grad[std::size_t(a) * channels];
       double* gb = &r.grad[std::size_t(b) * channels];
       for (int c = 0; c < channels; ++c) {

@@ -49,6 +49,8 @@ TrainingSample make_training_sample(const model::ModelConfig& config, const RgbI
   const int x0 = (image.width - cw) / 2, y0 = (image.height - ch) / 2;
   s.image = crop_resize(image, x0, y0, cw, ch, config.image_width, config.image_height);
   s.K = resize_intrinsics(crop_intrinsics(K, x0, y0, cw, ch), config.image_width, config.image_height);
+  if (options.augment && options.colour_jitter)
+    apply_colour_jitter(s.image, random_colour_jitter(options.colour, seed ^ 0xC010u));
   DepthMap net_depth;
   if (depth) net_depth = crop_resize(*depth, x0, y0, cw, ch, config.image_width, config.image_height);
 
@@ -82,7 +84,7 @@ TrainingSample make_training_sample(const model::ModelConfig& config, const RgbI
   s.in_frustum.assign(s.centres_tile.size(), 0);
   for (const GroupCorrespondence& g : s.visible) s.in_frustum[g.group] = 1;
   s.gal = gal_masks(PatchGrid::for_image(config.image_width, config.image_height, config.patch_stride), s.K,
-                    s.T_cam_tile, s.centres_tile);
+                    s.T_cam_tile, s.centres_tile, s.in_frustum);
   return s;
 }
 

@@ -24,7 +24,10 @@ TEST(GalMasks, TwoPatchesTwoPoints) {
   // A lies on patch 0's ray; B on the optical axis, 26.57 deg from both rays and
   // 10 sin(26.57 deg) = 4.47 m from them.
   const std::vector<Eigen::Vector3f> centres = {{-5, 0, 0}, {0, 0, 0}};
-  const GalMasks m = gal_masks(grid, K, T, centres);
+  const std::vector<std::int8_t> seen{1, 1};
+  GalThresholds every_patch;  // the geometry alone: no patch loses its negatives
+  every_patch.min_i2p_positives = 0;
+  const GalMasks m = gal_masks(grid, K, T, centres, seen, every_patch);
   EXPECT_EQ(m.i2p_at(0, 0), kGalPositive);
   EXPECT_EQ(m.i2p_at(1, 0), kGalNegative);  // 53.13 deg
   EXPECT_EQ(m.i2p_at(0, 1), kGalNegative);  // 26.57 deg > 20
@@ -34,20 +37,51 @@ TEST(GalMasks, TwoPatchesTwoPoints) {
   EXPECT_EQ(m.p2i_at(1, 0), kGalIgnored);   // 4.47 m, between 3 and 5
   EXPECT_EQ(m.p2i_at(1, 1), kGalIgnored);
 
-  GalThresholds wide;
+  GalThresholds wide = every_patch;
   wide.theta_up = 30 * kDeg;
   wide.d_up = 4.4;
-  const GalMasks w = gal_masks(grid, K, T, centres, wide);
+  const GalMasks w = gal_masks(grid, K, T, centres, seen, wide);
   EXPECT_EQ(w.i2p_at(0, 1), kGalIgnored);   // 26.57 deg now between 10 and 30
   EXPECT_EQ(w.p2i_at(1, 0), kGalNegative);  // 4.47 m > 4.4
 
   // Behind the camera: the nearest point of the ray is the camera centre.
-  const GalMasks behind = gal_masks(grid, K, T, {{-1, 0, -12}});
+  const GalMasks behind = gal_masks(grid, K, T, {{-1, 0, -12}}, {1}, every_patch);
   EXPECT_EQ(behind.i2p_at(0, 0), kGalNegative);
   EXPECT_EQ(behind.p2i_at(0, 0), kGalPositive);  // |(-1, 0, -2)| = 2.24 m < 3
   GalThresholds bad;
   bad.d_low = 6;
-  EXPECT_THROW(gal_masks(grid, K, T, centres, bad), Error);
+  EXPECT_THROW(gal_masks(grid, K, T, centres, seen, bad), Error);
+  EXPECT_THROW(gal_masks(grid, K, T, centres, {1}), Error);  // one flag for two centres
+}
+
+// A group the camera cannot see (hidden behind a facade, say) has no patch to attend to: it is
+// never a positive, its P2I row is ignored, and it stays an I2P negative where the angle says so.
+// A patch with too few positives keeps no negatives.
+TEST(GalMasks, HiddenGroupsCarryNoPositives) {
+  const Intrinsics K{16, 16, 15.5, 7.5, 32, 16};
+  const PatchGrid grid = PatchGrid::for_image(32, 16, 16);
+  Pose T;
+  T.t = {0, 0, 10};
+  // A on patch 0's ray (seen); H on the same ray farther away (hidden behind A's surface).
+  const std::vector<Eigen::Vector3f> centres = {{-5, 0, 0}, {-10, 0, 10}};
+  GalThresholds t;
+  t.min_i2p_positives = 1;
+  const GalMasks m = gal_masks(grid, K, T, centres, {1, 0}, t);
+  EXPECT_EQ(m.i2p_at(0, 0), kGalPositive);
+  EXPECT_EQ(m.i2p_at(0, 1), kGalIgnored);  // on the ray but hidden: not a positive
+  EXPECT_EQ(m.p2i_at(1, 0), kGalIgnored);  // 0 m from the ray, hidden
+  EXPECT_EQ(m.p2i_at(1, 1), kGalIgnored);  // far from patch 1's ray, hidden: still ignored
+  EXPECT_EQ(m.p2i_at(0, 0), kGalPositive);
+  // Patch 1 has no positive: its negatives (A and H, 53 deg away) are dropped ...
+  EXPECT_EQ(m.i2p_at(1, 0), kGalIgnored);
+  EXPECT_EQ(m.i2p_at(1, 1), kGalIgnored);
+  // ... unless the rule is off; a hidden group is then an ordinary negative.
+  t.min_i2p_positives = 0;
+  const GalMasks all = gal_masks(grid, K, T, centres, {1, 0}, t);
+  EXPECT_EQ(all.i2p_at(1, 0), kGalNegative);
+  EXPECT_EQ(all.i2p_at(1, 1), kGalNegative);
+  // Everything seen: H becomes patch 0's positive too.
+  EXPECT_EQ(gal_masks(grid, K, T, centres, {1, 1}, t).i2p_at(0, 1), kGalPositive);
 }
 
 TEST(Correspondences, PatchAndFinePixelOfVisibleCentres) {

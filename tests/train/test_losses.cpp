@@ -90,16 +90,59 @@ TEST(Losses, ContrastiveIclAndNcl) {
     expect_gradient(f, x, 1e-5);
   }
   // Hand case: one pair perfectly matched (d_p = 0 < m_p: no positive weight) and its only
-  // negative at d_n = 2 > m_n: both terms vanish, loss = log(1 + e^0 e^0) = ln 2 per anchor.
+  // negative at d_n = 1 - cos = 2 > m_n: both terms vanish, loss = log(1 + e^0 e^0) / gamma = ln 2 / 10
+  // per anchor.
   ContrastiveOptions o;
   o.intra = false;
   const LossGrad r = contrastive_loss({1, 0, -1, 0}, {1, 0, -1, 0}, 2, {{0, 0}, {5, 0}}, o);
-  EXPECT_NEAR(r.loss, std::log(2.0), 1e-9);
-  // ICL adds the intra-modal negative (distance 2 again): two zero terms, log(1 + 2) per anchor.
+  EXPECT_NEAR(r.loss, std::log(2.0) / 10, 1e-9);
+  // ICL adds the intra-modal negative (distance 2 again): two zero terms, log(1 + 2) / gamma per anchor.
   o.intra = true;
-  EXPECT_NEAR(contrastive_loss({1, 0, -1, 0}, {1, 0, -1, 0}, 2, {{0, 0}, {5, 0}}, o).loss, std::log(3.0), 1e-9);
+  EXPECT_NEAR(contrastive_loss({1, 0, -1, 0}, {1, 0, -1, 0}, 2, {{0, 0}, {5, 0}}, o).loss, std::log(3.0) / 10, 1e-9);
   // Pairs inside the safe radius are not negatives: no anchor has a negative, the loss is 0.
   EXPECT_EQ(contrastive_loss({1, 0, -1, 0}, {1, 0, -1, 0}, 2, {{0, 0}, {0.5, 0}}, o).loss, 0.0);
+}
+
+// The margins are on the cosine distance d = 1 - cos: a positive at cos 0.85 (d = 0.15 < m_p = 0.2)
+// and a negative at cos -0.85 (d = 1.85 > m_n = 1.8) both get zero weight, so every anchor costs
+// exactly ln 2 / gamma and nothing moves. (With d = |f_a - f_b| = sqrt(2 - 2 cos) the positive sits
+// at d = 0.55 and would be pulled.)
+TEST(Losses, ContrastiveMarginsAreOnTheCosineDistance) {
+  const double c = 0.85, s = std::sqrt(1 - c * c);
+  ContrastiveOptions o;
+  o.intra = false;
+  // p0 = (1, 0, 0), p1 = -p0; i0 = (c, s, 0), i1 = (-c, 0, s): both positives at cos c = 0.85,
+  // both cross pairs (p0.i1, p1.i0) at cos -0.85.
+  const std::vector<double> points{1, 0, 0, -1, 0, 0};
+  const std::vector<double> patches{c, s, 0, -c, 0, s};
+  const LossGrad r = contrastive_loss(points, patches, 3, {{0, 0}, {5, 0}}, o);
+  EXPECT_NEAR(r.loss, std::log(2.0) / o.gamma, 1e-12);
+  for (double g : r.grad) EXPECT_EQ(g, 0.0);
+  const Eigen::MatrixXd w = circle_weights(points, patches, 3, o);
+  EXPECT_EQ(w(0, 2), 0.0);  // positive p0 - i0
+  EXPECT_EQ(w(0, 3), 0.0);  // negative p0 - i1
+}
+
+// The loss is the authors' softplus(lse_pos + lse_neg) divided by gamma: a hand-computed case with
+// non-zero weights. Pair 0 at cos 0.5 (d_p = 0.5: a_p = 10 * 0.3, term a_p (d_p - m_p) = 0.9),
+// pair 1 identical (d_p = 0), every cross pair orthogonal (d_n = 1: a_n = 10 * 0.8, term 6.4).
+TEST(Losses, ContrastiveScaleIsDividedByGamma) {
+  ContrastiveOptions o;
+  o.intra = false;
+  const double h = std::sqrt(0.75);
+  const std::vector<double> points{1, 0, 0, 0, 0, 1};
+  const std::vector<double> patches{0.5, h, 0, 0, 0, 1};
+  const LossGrad r = contrastive_loss(points, patches, 3, {{0, 0}, {5, 0}}, o);
+  auto softplus = [](double x) { return std::log1p(std::exp(x)); };
+  // Anchors p0 and i0: 0.9 + 6.4; anchors p1 and i1: 0 + 6.4.
+  EXPECT_NEAR(r.loss, (2 * softplus(7.3) + 2 * softplus(6.4)) / 4 / 10, 1e-9);
+  const Eigen::MatrixXd w = circle_weights(points, patches, 3, o);
+  EXPECT_NEAR(w(0, 2), 10 * 0.3, 1e-12);
+  EXPECT_NEAR(w(0, 3), 10 * 0.8, 1e-12);
+  EXPECT_EQ(w(1, 3), 0.0);
+  // A near-duplicate negative (cos 1 - 1e-9) has a finite gradient (d = 1 - cos has no 1 / d).
+  const LossGrad dup = contrastive_loss({1, 0, 1, 1e-9}, {0, 1, 0, -1}, 2, {{0, 0}, {5, 0}}, {});
+  for (double g : dup.grad) EXPECT_TRUE(std::isfinite(g) && std::abs(g) < 10);
 }
 
 TEST(Losses, MeanL2AndCrossEntropy) {

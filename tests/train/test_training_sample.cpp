@@ -58,5 +58,38 @@ TEST(TrainingSample, AugmentationKeepsImageAndPointsConsistent) {
   }
 }
 
+// GAL labels only for the groups the camera sees (in the frustum and not behind the depth image):
+// a group hidden behind a facade must not become the positive of the patch in front of it.
+TEST(TrainingSample, GalLabelsOnlyForVisibleGroups) {
+  io::Dataset data(test::small_dataset());
+  const io::IntersectionRecord rec = data.intersection("old_town_02");
+  const PointCloud map = data.map(rec);
+  const auto tiles = make_tiles(map);
+  const model::ModelConfig cfg = test::tiny_config();
+  int hidden_groups = 0, positives = 0;
+  for (const io::TileRecord& tr : rec.tiles) {
+    const Tile* tile = find_tile(tiles, tr.min_corner);
+    if (!tile || tr.images.empty()) continue;
+    const int img = tr.images.front();
+    const RgbImage image = data.image(rec, img);
+    const DepthMap depth = data.depth(rec, img);
+    const TrainingSample s = make_training_sample(cfg, image, &depth, rec.images[img].K, rec.images[img].T_cam_world,
+                                                  map, *tile, SampleOptions{}, 7);
+    const int m = int(s.centres_tile.size());
+    ASSERT_EQ(s.gal.centres, m);
+    for (int j = 0; j < m; ++j) {
+      hidden_groups += !s.in_frustum[j];
+      for (int i = 0; i < s.gal.patches; ++i) {
+        positives += s.gal.i2p_at(i, j) == kGalPositive;
+        if (s.in_frustum[j]) continue;
+        EXPECT_NE(s.gal.i2p_at(i, j), kGalPositive) << "hidden group " << j << " is patch " << i << "'s positive";
+        EXPECT_EQ(s.gal.p2i_at(j, i), kGalIgnored) << "hidden group " << j << " has a P2I label";
+      }
+    }
+  }
+  EXPECT_GT(hidden_groups, 0);
+  EXPECT_GT(positives, 0);
+}
+
 }  // namespace
 }  // namespace trafficloc::train

@@ -27,17 +27,18 @@ LossGrad gal_loss(const std::vector<double>& logits, int heads, const std::vecto
                   GalVariant variant = GalVariant::bce);
 
 struct ContrastiveOptions {
-  double positive_margin = 0.2;  // m_p, on feature distances |f_a - f_b| of unit vectors
-  double negative_margin = 1.8;  // m_n
+  double positive_margin = 0.2;  // m_p, on cosine distances 1 - f_a.f_b of unit vectors (cos >= 0.8)
+  double negative_margin = 1.8;  // m_n (cos <= -0.8)
   double gamma = 10.0;
   double safe_radius = 1.0;      // patches: pairs closer than this are not negatives
   bool intra = true;             // ICL (inter + intra-modal pairs); false: NCL (inter only)
 };
 // Inter-intra Contrastive Learning over K sampled pairs: points (K x C) and patches (K x C),
 // unit rows, pair i matched; positions (K) are the pairs' ground-truth patch positions. Circle
-// loss in distance form per anchor, log(1 + sum_p exp(a_p (d_p - m_p)) sum_n exp(a_n (m_n - d_n)))
-// with a_p = gamma max(0, d_p - m_p), a_n = gamma max(0, m_n - d_n) held constant, averaged over
-// anchors. grad: first K * C values for the points, then K * C for the patches.
+// loss in distance form per anchor, log(1 + sum_p exp(a_p (d_p - m_p)) sum_n exp(a_n (m_n - d_n))) / gamma
+// with d = 1 - cos, a_p = gamma max(0, d_p - m_p), a_n = gamma max(0, m_n - d_n) held constant,
+// averaged over anchors (the authors' `log_contrastive`, divided by its scale). grad: first K * C values for the
+// points, then K * C for the patches.
 LossGrad contrastive_loss(const std::vector<double>& points, const std::vector<double>& patches, int channels,
                           const std::vector<Eigen::Vector2d>& positions, const ContrastiveOptions& options = {});
 // The same loss with the pair weights a_p, a_n given (2K x 2K, from circle_weights at some

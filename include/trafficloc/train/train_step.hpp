@@ -20,8 +20,9 @@ struct LossSwitches {
   bool dta = true;          // Dense Training Alignment
   bool fine = true;         // fine matching losses
   // Not in the paper: cross-entropy of every sampled group's coarse similarity row (divided by
-  // the coarse temperature) at its true patch, a dense classification signal beside ICL + DTA.
-  bool coarse_ce = false;
+  // the coarse temperature) at its true patch, a dense classification signal beside ICL + DTA
+  // (on by default: it moved val RR from 5 % to 20 % when it was switched on).
+  bool coarse_ce = true;
   int pairs = 64;           // kappa: sampled visible groups per step
   ContrastiveOptions contrastive;
 };

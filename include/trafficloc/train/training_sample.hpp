@@ -16,6 +16,7 @@
 #include "trafficloc/io/image.hpp"
 #include "trafficloc/model/config.hpp"
 #include "trafficloc/model/point_encoder.hpp"
+#include "trafficloc/train/colour_jitter.hpp"
 
 namespace trafficloc::train {
 
@@ -24,6 +25,8 @@ struct SampleOptions {
   double min_crop_scale = 0.7;  // centre crop side / image side ~ U[min, 1]
   double max_rotation_deg = 360;
   double max_shift = 0.1;  // normalised units
+  bool colour_jitter = true;  // with augment
+  ColourJitterOptions colour;
 };
 
 // The centred window of the network's aspect ratio inside a width x height image (the crop
