@@ -25,7 +25,8 @@ int run_train(const Args& args) {
       {{"data", "dataset folder (trafficloc synth output or the documented format)", true, ""},
        {"out", "run folder", true, ""},
        choice_option("preset", "model preset: edge or paper", "edge", {"edge", "paper"}),
-       choice_option("backbone", "image backbone: mobilenet (pretrained, frozen) or scratch", "", {"mobilenet", "scratch"}),
+       choice_option("backbone", "image backbone: mobilenet (pretrained, frozen) or scratch", "",
+                     {"mobilenet", "scratch"}),
        flag_option("unfreeze-backbone", "train the pretrained backbone too"),
        choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
        {"device", "Vulkan device index or name substring", true, ""},
@@ -33,12 +34,14 @@ int run_train(const Args& args) {
        integer_option("epochs", "epochs", "25", 1),
        integer_option("images-per-tile", "B: images per tile per epoch", "8", 1),
        integer_option("max-intersections", "train on the first N train intersections only (-1: all)", "-1", -1),
-       number_option("lr", "Adam learning rate", "5e-4", 0),
+       positive_number_option("lr", "Adam learning rate", "5e-4"),
        integer_option("lr-halve-every", "halve the learning rate every N epochs", "5", 1),
-       number_option("clip-grad", "clip the global gradient norm to this value (0: no clipping)", "0", 0),
+       number_option("clip-grad", "clip the global gradient norm to this value (0: no clipping)", "0.5", 0),
+       number_option("weight-decay", "decoupled weight decay (AdamW; 0: plain Adam)", "0.05", 0),
        integer_option("warmup", "linear learning-rate warm-up over this many steps", "0", 0),
        integer_option("pairs", "kappa: sampled ground-truth pairs per step", "64", 2),
        number_option("max-minutes", "stop with a checkpoint after this many minutes (-1: no limit)", "-1", -1),
+       integer_option("max-steps", "stop with a checkpoint after this many steps (0: no limit)", "0", 0),
        integer_option("checkpoint-every", "steps between checkpoints", "200", 1),
        integer_option("seed", "seed of initialisation, sampling and augmentation", "1", 0),
        flag_option("no-gal", "ablation: no Geometry-guided Attention Loss"),
@@ -46,10 +49,15 @@ int run_train(const Args& args) {
        flag_option("no-dta", "ablation: no Dense Training Alignment"),
        flag_option("ncl", "ablation: normal contrastive learning (inter-modal pairs only) instead of ICL"),
        flag_option("no-fine", "ablation: no fine matching losses"),
-       flag_option("coarse-ce", "add a cross-entropy of each sampled group's similarity row at its true patch (not in the paper)"),
+       flag_option("no-coarse-ce",
+                   "no cross-entropy of each sampled group's similarity row at its true patch (not in the paper; on by "
+                   "default)"),
+       flag_option("coarse-ce", "the coarse cross-entropy (the default; kept for older command lines)"),
        number_option("max-rotation", "largest random z-rotation of the tiles, degrees", "360", 0, 360),
-       flag_option("no-augment", "no crop / rotation / shift augmentation"),
-       integer_option("val-every", "validate after each epoch on every K-th held-out image (0: no validation)", "32", 0),
+       flag_option("no-augment", "no crop / rotation / shift / colour augmentation"),
+       flag_option("no-colour-jitter", "no colour jitter (brightness, contrast, saturation 0.2, hue 0.1)"),
+       integer_option("val-every", "validate after each epoch on every K-th held-out image (0: no validation)", "32",
+                      0),
        {"init", "start from the weights of this model file (same preset) instead of the seed", true, ""},
        flag_option("resume", "continue the run in --out from last.ckpt"),
        flag_option("quiet", "no progress lines")});
@@ -71,22 +79,26 @@ int run_train(const Args& args) {
   o.images_per_tile = p.get_int("images-per-tile");
   o.max_intersections = p.get_int("max-intersections");
   o.lr = float(p.get_double("lr"));
-  if (!(o.lr > 0)) throw UsageError("--lr expects a positive number, got '" + p.get("lr") + "'");
   o.lr_halve_every = p.get_int("lr-halve-every");
   o.losses.pairs = p.get_int("pairs");
   o.warmup_steps = p.get_int("warmup");
   o.clip_grad_norm = p.get_double("clip-grad");
+  o.weight_decay = p.get_double("weight-decay");
   o.max_minutes = p.get_double("max-minutes");
   o.checkpoint_every = p.get_int("checkpoint-every");
+  o.max_steps = p.get_int("max-steps");
   o.seed = std::uint64_t(p.get_int("seed"));
   o.losses.gal = !p.has("no-gal");
   if (p.has("gal-l1")) o.losses.gal_variant = train::GalVariant::l1;
   o.losses.dta = !p.has("no-dta");
   o.losses.icl = !p.has("ncl");
   o.losses.fine = !p.has("no-fine");
-  o.losses.coarse_ce = p.has("coarse-ce");
+  if (p.has("no-coarse-ce") && p.has("coarse-ce"))
+    throw UsageError("--coarse-ce and --no-coarse-ce contradict each other");
+  o.losses.coarse_ce = !p.has("no-coarse-ce");
   o.sampling.max_rotation_deg = p.get_double("max-rotation");
   o.sampling.augment = !p.has("no-augment");
+  o.sampling.colour_jitter = !p.has("no-colour-jitter");
   o.resume = p.has("resume");
   o.init = p.get("init");
   o.quiet = p.has("quiet");
@@ -99,6 +111,7 @@ int run_train(const Args& args) {
       eo.split = "val";
       eo.every = val_every;
       eo.validation_every_groups = o.validation_every_groups;
+      eo.allow_missing = true;  // the intersections trained on are those present (the trainer says how many)
       const localize::EvalResult r = localize::evaluate(net, eo);
       const SplitSummary& s = r.summary;
       // Score: registration recall, ties broken by the median rotation error (medians are over
@@ -123,7 +136,8 @@ int run_train(const Args& args) {
     throw;
   }
   std::printf("train: %lld steps, %d epochs done, %.1f samples/s, %.0f s%s\n", (long long)r.steps, r.epochs_done,
-              r.samples_per_second, r.seconds, r.finished ? "" : " (stopped by --max-minutes; --resume continues)");
+              r.samples_per_second, r.seconds,
+              r.finished ? "" : " (stopped by --max-minutes or --max-steps; --resume continues)");
   return 0;
 }
 

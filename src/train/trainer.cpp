@@ -53,15 +53,46 @@ json losses_json(const StepLosses& l) {
 
 std::string options_json(const TrainOptions& o) {
   const LossSwitches& s = o.losses;
-  return json{{"data", o.data}, {"init", o.init}, {"epochs", o.epochs}, {"images_per_tile", o.images_per_tile},
-              {"max_intersections", o.max_intersections}, {"lr", o.lr}, {"lr_halve_every", o.lr_halve_every}, {"warmup_steps", o.warmup_steps},
-              {"weight_decay", o.weight_decay}, {"clip_grad_norm", o.clip_grad_norm}, {"seed", o.seed}, {"validation_every_groups", o.validation_every_groups},
-              {"augment", o.sampling.augment}, {"min_crop_scale", o.sampling.min_crop_scale},
-              {"losses", {{"gal", s.gal}, {"gal_variant", s.gal_variant == GalVariant::bce ? "bce" : "l1"},
-                          {"frustum", s.frustum}, {"icl", s.icl}, {"dta", s.dta}, {"fine", s.fine}, {"pairs", s.pairs},
-                          {"coarse_ce", s.coarse_ce}}},
+  return json{{"data", o.data},
+              {"init", o.init},
+              {"epochs", o.epochs},
+              {"images_per_tile", o.images_per_tile},
+              {"max_intersections", o.max_intersections},
+              {"lr", o.lr},
+              {"lr_halve_every", o.lr_halve_every},
+              {"warmup_steps", o.warmup_steps},
+              {"weight_decay", o.weight_decay},
+              {"clip_grad_norm", o.clip_grad_norm},
+              {"seed", o.seed},
+              {"validation_every_groups", o.validation_every_groups},
+              {"augment", o.sampling.augment},
+              {"min_crop_scale", o.sampling.min_crop_scale},
+              {"colour_jitter", o.sampling.colour_jitter},
+              {"losses",
+               {{"gal", s.gal},
+                {"gal_variant", s.gal_variant == GalVariant::bce ? "bce" : "l1"},
+                {"frustum", s.frustum},
+                {"icl", s.icl},
+                {"dta", s.dta},
+                {"fine", s.fine},
+                {"pairs", s.pairs},
+                {"coarse_ce", s.coarse_ce}}},
               {"max_rotation_deg", o.sampling.max_rotation_deg}}
       .dump();
+}
+
+// A resumed run continues from its checkpoint's step: rows that a killed run logged after it
+// would appear twice (with other losses) once the steps are trained again, so they go.
+void cut_log_after(const fs::path& log, std::int64_t step) {
+  if (!fs::exists(log)) return;
+  std::ifstream in(log);
+  std::string kept, line;
+  for (bool header = true; std::getline(in, line); header = false)
+    if (header || (!line.empty() && std::stoll(line.substr(0, line.find(','))) <= step)) kept += line + "\n";
+  in.close();
+  const fs::path tmp = log.string() + ".tmp";
+  std::ofstream(tmp) << kept;
+  fs::rename(tmp, log);
 }
 
 }  // namespace
@@ -75,14 +106,33 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   TL_CHECK(split != data.index().splits.end() && !split->second.empty(), "train: dataset " << o.data << " has no train split");
   std::vector<std::string> names = split->second;
   if (o.max_intersections > 0 && int(names.size()) > o.max_intersections) names.resize(std::size_t(o.max_intersections));
+  const fs::path ckpt = fs::path(o.out) / "last.ckpt";
+  const bool resuming = o.resume && fs::exists(ckpt);
+  // A resumed run trains on exactly the intersections it started with (its epochs' pairs are
+  // drawn from them): regenerated data must hold them all, and more do not join it.
+  std::vector<std::string> run_intersections;
+  if (resuming) {
+    const json st = json::parse(nn::read_model_file(ckpt.string()).state_json);
+    if (st.contains("intersections")) {
+      run_intersections = st.at("intersections").get<std::vector<std::string>>();
+      for (const std::string& name : run_intersections)
+        TL_CHECK(fs::exists(fs::path(data.folder(name)) / "intersection.json"),
+                 "train: the run in " << o.out << " trains on " << name << ", which " << o.data
+                                      << " does not hold: generate it first (trafficloc synth --resume --only " << name
+                                      << ")");
+      names = run_intersections;
+    }
+  }
 
   // Maps and tiles stay in memory: every step needs one, loading a map takes longer than a step.
   std::vector<Scene> scenes;
   std::vector<std::vector<std::vector<int>>> images_of_tile;
   std::size_t train_images = 0;
+  std::vector<std::string> trained;
   for (const std::string& name : names) {
     // A dataset generated in part (synth --only) lists intersections it does not hold yet.
     if (!fs::exists(fs::path(data.folder(name)) / "intersection.json")) continue;
+    trained.push_back(name);
     Scene sc;
     sc.record = data.intersection(name);
     sc.map = data.map(sc.record);
@@ -112,10 +162,9 @@ TrainReport train(const TrainOptions& o, Backend& be) {
                                  << o.data << "'s train intersections lists a train image (tiles[] of "
                                  << "intersection.json, written by trafficloc synth): training needs them");
   fs::create_directories(o.out);
-  const fs::path ckpt = fs::path(o.out) / "last.ckpt";
   TL_CHECK(o.resume || !fs::exists(ckpt), "train: " << o.out << " already holds a run (use --resume to continue it)");
   model::TrafficLocNet net(nn::Scope::root(be, o.seed), o.model);
-  if (!o.init.empty() && !(o.resume && fs::exists(ckpt))) {
+  if (!o.init.empty() && !resuming) {
     const nn::ModelFileContents init = nn::read_model_file(o.init);
     TL_CHECK(model::model_config_from_json(init.config_json).preset == o.model.preset,
              "train: --init " << o.init << " holds a model of another preset");
@@ -129,15 +178,23 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   int epoch = 0;
   std::int64_t step = 0, index_in_epoch = 0;
   const std::string config_json = model::to_json(o.model), train_json = options_json(o);
-  if (o.resume && fs::exists(ckpt)) {
+  if (resuming) {
     const json st = json::parse(nn::load_checkpoint(ckpt.string(), net, adam));
     epoch = st.at("epoch").get<int>();
     step = st.at("step").get<std::int64_t>();
     index_in_epoch = st.at("index_in_epoch").get<std::int64_t>();
     if (!o.quiet) std::printf("train: resumed %s at epoch %d, step %lld\n", ckpt.c_str(), epoch, (long long)step);
+    cut_log_after(fs::path(o.out) / "log.csv", step);
+  } else if (o.resume) {
+    // Killed before its first checkpoint: what it logged is not part of this run.
+    fs::remove(fs::path(o.out) / "log.csv");
+    if (!o.quiet) std::printf("train: no checkpoint in %s: starting fresh\n", o.out.c_str());
   }
   auto save = [&]() {
-    const json st = {{"epoch", epoch}, {"step", step}, {"index_in_epoch", index_in_epoch},
+    const json st = {{"epoch", epoch},
+                     {"step", step},
+                     {"index_in_epoch", index_in_epoch},
+                     {"intersections", trained},
                      {"training", json::parse(train_json)}};
     nn::save_checkpoint(ckpt.string(), net, adam, config_json, st.dump());
   };
@@ -214,7 +271,8 @@ TrainReport train(const TrainOptions& o, Backend& be) {
         norm_sum = 0;
         clipped_steps = 0;
       }
-      const bool out_of_time = o.max_minutes > 0 && elapsed > o.max_minutes * 60;
+      const bool out_of_time =
+          (o.max_minutes > 0 && elapsed > o.max_minutes * 60) || (o.max_steps > 0 && steps_this_run >= o.max_steps);
       if (step % o.checkpoint_every == 0 || out_of_time) {
         ++index_in_epoch;
         save();

@@ -167,5 +167,22 @@ TEST(GradClip, TrainerLogsTheNormAndKeepsTheLimitInItsCheckpoint) {
   fs::remove_all(o.out);
 }
 
+// The recipe the authors train with is the default (each of these was off before, and nothing
+// said so): gradient clipping 0.5, decoupled weight decay 0.05, the coarse cross-entropy, colour
+// jitter with the other augmentations.
+TEST(TrainDefaults, AreTheAuthorsRecipe) {
+  const TrainOptions o;
+  EXPECT_EQ(o.clip_grad_norm, 0.5);
+  EXPECT_EQ(o.weight_decay, 0.05);
+  EXPECT_TRUE(o.losses.coarse_ce);
+  EXPECT_TRUE(o.sampling.augment);
+  EXPECT_TRUE(o.sampling.colour_jitter);
+  EXPECT_EQ(o.sampling.colour.brightness, 0.2);
+  EXPECT_EQ(o.sampling.colour.hue, 0.1);
+  EXPECT_EQ(o.losses.contrastive.positive_margin, 0.2);
+  EXPECT_EQ(o.losses.contrastive.negative_margin, 1.8);
+  EXPECT_EQ(o.losses.contrastive.gamma, 10.0);
+}
+
 }  // namespace
 }  // namespace trafficloc::train

@@ -27,12 +27,13 @@ struct TrainOptions {
   float lr = 5e-4f;
   int lr_halve_every = 5;         // epochs
   int warmup_steps = 0;           // linear warm-up of the learning rate
-  double weight_decay = 0.0;
+  double weight_decay = 0.05;     // decoupled (AdamW), as the authors train; 0: plain Adam
   // Clip the global gradient norm of all trainable parameters to this before each Adam step
   // (the authors' code: 0.5); 0: no clipping. The norm is logged either way.
-  double clip_grad_norm = 0.0;
+  double clip_grad_norm = 0.5;
   int checkpoint_every = 200;     // steps
   double max_minutes = -1;        // stop (with a checkpoint) after this long; -1: no limit
+  std::int64_t max_steps = 0;     // stop (with a checkpoint) after this many steps of this run; 0: no limit
   int validation_every_groups = 8;  // capture groups g with g % this == 0 are validation
   bool resume = false;
   std::string init;  // start from these weights (a model file of the same config), not from the seed

@@ -1,0 +1,135 @@
+// The trainer's resume: a run stopped and resumed (even after a kill that lost its newest
+// checkpoint) ends with the same weights as a run straight through, and its log holds every
+// logged step once; --resume without a checkpoint says it starts fresh and drops the old rows.
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "trafficloc/core/error.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/model/config.hpp"
+#include "trafficloc/nn/adam.hpp"
+#include "trafficloc/nn/checkpoint.hpp"
+#include "trafficloc/train/trainer.hpp"
+#include "train_fixture.hpp"
+
+namespace trafficloc::train {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string read_all(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// step -> how many rows log.csv has for it
+std::map<long long, int> logged_steps(const fs::path& run) {
+  std::ifstream f(run / "log.csv");
+  std::map<long long, int> rows;
+  std::string line;
+  std::getline(f, line);  // header
+  while (std::getline(f, line))
+    if (!line.empty()) ++rows[std::stoll(line.substr(0, line.find(',')))];
+  return rows;
+}
+
+TrainOptions tiny_run(const fs::path& out) {
+  TrainOptions o;
+  o.data = test::small_dataset();
+  o.out = out.string();
+  o.model = test::tiny_config();
+  o.epochs = 1;
+  o.images_per_tile = 6;  // 9 tiles x 6: more than 40 steps
+  o.max_intersections = 1;
+  o.checkpoint_every = 20;
+  o.quiet = true;
+  return o;
+}
+
+TEST(TrainerResume, KilledAndResumedRunEqualsAStraightRunAndLogsEachStepOnce) {
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_resume_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  cpu::CpuBackend be(1);
+  const TrainReport straight = train(tiny_run(root / "straight"), be);
+  ASSERT_TRUE(straight.finished);
+  ASSERT_GE(straight.steps, 41);
+
+  // Stop at step 20 (a checkpoint), keep a copy of it, train on to step 45 (checkpoints at 40
+  // and 45, a log row at 40), then put the step-20 checkpoint back: a run killed after logging
+  // step 40 whose newest surviving checkpoint is step 20.
+  TrainOptions o = tiny_run(root / "killed");
+  o.max_steps = 20;
+  EXPECT_FALSE(train(o, be).finished);
+  fs::copy_file(root / "killed" / "last.ckpt", root / "step20.ckpt");
+  o.resume = true;
+  o.max_steps = 25;
+  EXPECT_FALSE(train(o, be).finished);
+  EXPECT_EQ(logged_steps(root / "killed").count(40), 1u);
+  fs::copy_file(root / "step20.ckpt", root / "killed" / "last.ckpt", fs::copy_options::overwrite_existing);
+  o.max_steps = 0;
+  const TrainReport resumed = train(o, be);
+  ASSERT_TRUE(resumed.finished);
+  EXPECT_EQ(resumed.steps, straight.steps);
+
+  EXPECT_EQ(read_all(root / "killed" / "epoch_1.model"), read_all(root / "straight" / "epoch_1.model"))
+      << "the resumed run's weights differ from the straight run's";
+  const auto rows = logged_steps(root / "killed");
+  EXPECT_EQ(rows, logged_steps(root / "straight"));
+  for (const auto& [step, n] : rows) EXPECT_EQ(n, 1) << "step " << step << " logged " << n << " times";
+  fs::remove_all(root);
+}
+
+TEST(TrainerResume, WithoutACheckpointItStartsFreshAndDropsTheOldRows) {
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_fresh_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "run");
+  // A run killed before its first checkpoint: a log with rows, no last.ckpt.
+  std::ofstream(root / "run" / "log.csv") << "step,epoch,lr\n20,0,0.0005\n";
+  TrainOptions o = tiny_run(root / "run");
+  o.resume = true;
+  o.max_steps = 20;
+  testing::internal::CaptureStdout();
+  o.quiet = false;
+  train(o, *std::make_unique<cpu::CpuBackend>(1));
+  const std::string said = testing::internal::GetCapturedStdout();
+  EXPECT_NE(said.find("no checkpoint"), std::string::npos) << said;
+  EXPECT_NE(said.find("starting fresh"), std::string::npos) << said;
+  const auto rows = logged_steps(root / "run");
+  ASSERT_EQ(rows.count(20), 1u);
+  EXPECT_EQ(rows.at(20), 1);
+  fs::remove_all(root);
+}
+
+// A resumed run trains on the intersections it started with: one missing from the (regenerated)
+// dataset is an error that names it, not a run on other pairs.
+TEST(TrainerResume, AMissingIntersectionOfTheRunIsNamed) {
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_missing_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root / "run");
+  TrainOptions o = tiny_run(root / "run");
+  cpu::CpuBackend be(1);
+  model::TrafficLocNet net(nn::Scope::root(be, 1), o.model);
+  nn::Adam adam(net.parameters(), {});
+  nn::save_checkpoint(
+      (root / "run" / "last.ckpt").string(), net, adam, model::to_json(o.model),
+      R"({"epoch": 0, "step": 0, "index_in_epoch": 0, "intersections": ["old_town_02", "old_town_77"]})");
+  o.resume = true;
+  try {
+    train(o, be);
+    ADD_FAILURE() << "resumed without one of its intersections";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("old_town_77"), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace trafficloc::train
