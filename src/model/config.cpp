@@ -53,6 +53,28 @@ void validate(const ModelConfig& c) {
   TL_CHECK(c.backbone == "scratch" || c.backbone == "mobilenet",
            "model config: unknown backbone '" << c.backbone << "' (mobilenet or scratch)");
   TL_CHECK(c.backbone == "scratch" || c.fine_stride == 4, "model config: the mobilenet backbone needs fine_stride 4");
+  // Upper bounds far above both presets: a config (from a file, say) cannot ask for activations of
+  // gigabytes. Weights are bounded separately by the file's own tensors (load_model).
+  auto at_most = [](int v, int limit, const char* what) {
+    TL_CHECK(v <= limit, "model config: " << what << " " << v << " exceeds the limit " << limit);
+  };
+  at_most(c.image_width, 2048, "image_width");
+  at_most(c.image_height, 2048, "image_height");
+  TL_CHECK(std::int64_t(c.image_width) * c.image_height <= 1024 * 1024,
+           "model config: the input " << c.image_width << "x" << c.image_height
+                                      << " exceeds the limit of 1024 x 1024 pixels");
+  for (int v : c.encoder_channels) at_most(v, 2048, "encoder_channels");
+  at_most(c.fine_channels, 512, "fine_channels");
+  at_most(c.window, 64, "window");
+  at_most(c.points, 131072, "points");
+  at_most(c.groups, 4096, "groups");
+  at_most(c.knn, 64, "knn");
+  at_most(c.point_channels, 512, "point_channels");
+  at_most(c.local_layers, 16, "local_layers");
+  at_most(c.dim, 2048, "dim");
+  at_most(c.heads, 16, "heads");
+  at_most(c.fusion_blocks, 64, "fusion_blocks");
+  at_most(c.mlp_ratio, 8, "mlp_ratio");
 }
 
 std::string to_json(const ModelConfig& c) {

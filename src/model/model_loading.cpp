@@ -18,10 +18,24 @@ std::unique_ptr<TrafficLocNet> load_model(Backend& backend, const std::string& p
   } catch (const Error& e) {
     throw Error(path + ": " + e.what());
   }
-  auto net = std::make_unique<TrafficLocNet>(nn::Scope::root(backend, 0), config);
   std::vector<nn::TensorRecord> records;
+  std::int64_t file_values = 0;
   for (const nn::TensorRecord& r : file.tensors)
-    if (r.name.rfind("optimizer.", 0) != 0) records.push_back(r);  // a checkpoint's optimizer state
+    if (r.name.rfind("optimizer.", 0) != 0) {  // not a checkpoint's optimizer state
+      records.push_back(r);
+      file_values += std::int64_t(r.values.size());
+    }
+  // The network the config describes may hold no more values than the file's tensors (a few
+  // hundred bytes of JSON could otherwise ask for gigabytes); the exact names and shapes are
+  // compared once it is built.
+  std::int64_t budget = file_values;
+  std::unique_ptr<TrafficLocNet> net;
+  try {
+    net = std::make_unique<TrafficLocNet>(nn::Scope::root(backend, 0, &budget), config);
+  } catch (const Error& e) {
+    throw Error(path + ": its config does not describe its " + std::to_string(records.size()) + " tensors (" +
+                std::to_string(file_values) + " values): " + e.what());
+  }
   try {
     nn::load_weights(*net, records);
   } catch (const Error& e) {

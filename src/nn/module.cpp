@@ -15,7 +15,8 @@ std::uint64_t path_seed(const std::string& path, std::uint64_t seed) {
   return h;
 }
 
-Module::Module(const Scope& scope) : backend_(scope.backend), path_(scope.path), seed_(scope.seed) {
+Module::Module(const Scope& scope)
+    : backend_(scope.backend), value_budget_(scope.value_budget), path_(scope.path), seed_(scope.seed) {
   TL_CHECK(backend_ != nullptr, "module '" << path_ << "': no backend");
   if (scope.parent) {
     const std::string& base = scope.parent->path_;
@@ -26,11 +27,21 @@ Module::Module(const Scope& scope) : backend_(scope.backend), path_(scope.path),
 
 Scope Module::child(const std::string& name) {
   TL_CHECK(!name.empty(), "module '" << path_ << "': a sub-module needs a name");
-  return {backend_, path_.empty() ? name : path_ + "." + name, seed_, this};
+  return {backend_, path_.empty() ? name : path_ + "." + name, seed_, this, value_budget_};
+}
+
+void Module::charge(const std::string& name, std::int64_t values) {
+  if (!value_budget_) return;
+  TL_CHECK(values <= *value_budget_, "the network would need more than the "
+                                         << *value_budget_ << " values left at '"
+                                         << (path_.empty() ? name : path_ + "." + name) << "' (" << values
+                                         << " values)");
+  *value_budget_ -= values;
 }
 
 void Module::parameter(Tensor& member, const std::string& name, Shape shape, Init init) {
   const std::string full = path_.empty() ? name : path_ + "." + name;
+  charge(name, tensor::numel_of(shape));
   std::vector<float> values(static_cast<std::size_t>(tensor::numel_of(shape)), init.value);
   std::mt19937_64 rng(path_seed(full, seed_));
   if (init.kind == Init::Kind::uniform) {
@@ -46,6 +57,7 @@ void Module::parameter(Tensor& member, const std::string& name, Shape shape, Ini
 }
 
 void Module::buffer(Tensor& member, const std::string& name, Tensor value) {
+  charge(name, value.numel());
   member = std::move(value);
   buffers_.push_back({name, &member});
 }

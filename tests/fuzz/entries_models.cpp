@@ -21,23 +21,11 @@ cpu::CpuBackend& backend() {
   return be;
 }
 
-// Networks the model-file entry builds from a file's config: the scratch backbone (the
-// pretrained one reads models/centernet, which is not the file under test) and small sizes.
-// A larger valid config is not a parser problem, only a bigger allocation.
-struct FuzzModelLimits {
-  int max_pixels = 128 * 128, max_channels = 64, max_points = 1024, max_layers = 4, max_ratio = 4;
-};
-constexpr FuzzModelLimits kFuzzModelLimits;
-
-bool small_enough(const model::ModelConfig& c) {
-  const FuzzModelLimits& l = kFuzzModelLimits;
-  bool ok = c.backbone == "scratch" && std::int64_t(c.image_width) * c.image_height <= l.max_pixels &&
-            c.fine_channels <= l.max_channels && c.point_channels <= l.max_channels && c.dim <= l.max_channels &&
-            c.points <= l.max_points && c.window <= 16 && c.local_layers <= l.max_layers &&
-            c.fusion_blocks <= l.max_layers && c.mlp_ratio <= l.max_ratio;
-  for (int ch : c.encoder_channels) ok = ok && ch <= l.max_channels;
-  return ok;
-}
+// Networks the model-file entry builds from a file's config: every size the config may ask for
+// (the reader charges the network against the file's own tensors and the config's bounds, so a
+// large config is refused before it allocates), with the scratch backbone (the pretrained one
+// reads models/centernet, which is not the file under test).
+bool buildable(const model::ModelConfig& c) { return c.backbone == "scratch"; }
 
 bool read_model(const std::uint8_t* data, std::size_t size) {
   const std::string path = write_file("model.tlm", data, size);
@@ -49,7 +37,7 @@ bool read_model(const std::uint8_t* data, std::size_t size) {
       (void)nn::load_checkpoint(path, net, adam);
       return;
     }
-    if (c.kind == "weights" && !small_enough(model::model_config_from_json(c.config_json))) return;
+    if (c.kind == "weights" && !buildable(model::model_config_from_json(c.config_json))) return;
     (void)model::load_model(backend(), path);
   });
 }

@@ -39,6 +39,18 @@ std::vector<Seed> model_seeds(const fs::path& work) {
     wide.dim = 12;
     nn::write_model_file(foreign.string(), {"weights", model::to_json(wide), nn::snapshot(net), ""}, nn::Storage::f32);
     s.push_back({"broken_config.tlm", read_bytes(foreign), false});
+    // Configs that ask for far more than the file holds: refused before anything is built.
+    const auto huge = [&](const char* name, auto change) {
+      model::ModelConfig c = cfg;
+      change(c);
+      nn::write_model_file(foreign.string(), {"weights", model::to_json(c), nn::snapshot(net), ""}, nn::Storage::f16);
+      s.push_back({name, read_bytes(foreign), false});
+    };
+    huge("broken_config_dim_40000.tlm", [](model::ModelConfig& c) { c.dim = 40000; });
+    huge("broken_config_dim_2048.tlm", [](model::ModelConfig& c) { c.dim = 2048; });
+    huge("broken_config_blocks_100000.tlm", [](model::ModelConfig& c) { c.fusion_blocks = 100000; });
+    huge("broken_config_input_1600x1024.tlm",
+         [](model::ModelConfig& c) { c.image_width = 1600, c.image_height = 1024; });
   }
   {
     std::string text = model::to_json(cfg);

@@ -2,9 +2,10 @@
 // model loads back bit for bit; the Vulkan and CPU backends agree on the same weights.
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
-#include <unistd.h>
 
 #include <filesystem>
 
@@ -82,6 +83,48 @@ TEST(Network, SavedModelLoadsBackAndBackendsAgree) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("truncated"), std::string::npos) << e.what();
   }
+  fs::remove(file);
+}
+
+// A small file whose config asks for a huge network (valid checksum, the tiny model's tensors)
+// is refused before the network is built: no config can make the reader allocate more values
+// than the file holds, and absurd sizes are refused by the config's bounds.
+TEST(Network, ConfigThatDoesNotDescribeTheTensorsIsRefusedBeforeAllocating) {
+  const model::ModelConfig cfg = test::tiny_config();
+  cpu::CpuBackend be;
+  model::TrafficLocNet net(nn::Scope::root(be, 4), cfg);
+  const std::vector<nn::TensorRecord> tensors = nn::snapshot(net);
+  const fs::path file = fs::temp_directory_path() / ("trafficloc_big_config_" + std::to_string(::getpid()) + ".model");
+  auto refused = [&](const model::ModelConfig& c, const std::string& says) {
+    nn::write_model_file(file.string(), {"weights", model::to_json(c), tensors, ""}, nn::Storage::f16);
+    rusage before{}, after{};
+    getrusage(RUSAGE_SELF, &before);
+    try {
+      model::load_model(be, file.string());
+      ADD_FAILURE() << "a config that does not fit its tensors loaded";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(file.string()), std::string::npos) << e.what();
+    }
+    getrusage(RUSAGE_SELF, &after);
+    EXPECT_LT(after.ru_maxrss - before.ru_maxrss, 200 * 1024)
+        << "peak RSS grew by more than 200 MiB (KiB: " << after.ru_maxrss - before.ru_maxrss << ")";
+  };
+  model::ModelConfig wide = cfg;
+  wide.dim = 2048;  // within the bounds: 2048^2 values per projection, far more than the file holds
+  refused(wide, "does not describe");
+  wide.dim = 40000;
+  refused(wide, "dim 40000 exceeds");
+  model::ModelConfig deep = cfg;
+  deep.fusion_blocks = 100000;
+  refused(deep, "fusion_blocks 100000 exceeds");
+  model::ModelConfig big_input = cfg;
+  big_input.image_width = 1600;
+  big_input.image_height = 1024;
+  refused(big_input, "1024 x 1024 pixels");
+  model::ModelConfig more_blocks = cfg;
+  more_blocks.fusion_blocks = 8;  // within the bounds, eight times the tensors the file has
+  refused(more_blocks, "does not describe");
   fs::remove(file);
 }
 

@@ -35,7 +35,13 @@ struct Scope {
   std::string path;        // dotted path from the root, "" for the root itself
   std::uint64_t seed = 0;  // the model's seed
   Module* parent = nullptr;
-  static Scope root(Backend& backend, std::uint64_t seed) { return {&backend, "", seed, nullptr}; }
+  // When set, every parameter and buffer of the tree is charged against it (values) before its
+  // memory is taken, and one that does not fit throws: a model file's config cannot make the
+  // reader build a network larger than the file's own tensors (nullptr: no limit).
+  std::int64_t* value_budget = nullptr;
+  static Scope root(Backend& backend, std::uint64_t seed, std::int64_t* value_budget = nullptr) {
+    return {&backend, "", seed, nullptr, value_budget};
+  }
 };
 
 // Initial values of a parameter.
@@ -90,7 +96,9 @@ class Module {
     Tensor* tensor;
   };
   void collect(std::vector<Named>& out, bool parameters) const;
+  void charge(const std::string& name, std::int64_t values);
   Backend* backend_;
+  std::int64_t* value_budget_;
   std::string path_;
   std::uint64_t seed_;
   bool training_ = true;
