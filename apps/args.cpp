@@ -7,6 +7,8 @@
 #include <climits>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <system_error>
@@ -42,6 +44,12 @@ OptionSpec number_option(std::string name, std::string help, std::string default
   o.kind = ValueKind::number;
   o.num_min = min;
   o.num_max = max;
+  return o;
+}
+
+OptionSpec positive_number_option(std::string name, std::string help, std::string default_value, double max) {
+  OptionSpec o = number_option(std::move(name), std::move(help), std::move(default_value), 0, max);
+  o.num_min_exclusive = true;
   return o;
 }
 
@@ -96,12 +104,12 @@ std::string number_text(double x) {
   return buf;
 }
 
-std::string number_range_text(double min, double max) {
+std::string number_range_text(double min, double max, bool min_exclusive) {
   const bool no_min = std::isinf(min), no_max = std::isinf(max);
   if (no_min && no_max) return "";
-  if (no_max) return " >= " + number_text(min);
+  if (no_max) return (min_exclusive ? " > " : " >= ") + number_text(min);
   if (no_min) return " <= " + number_text(max);
-  return " in [" + number_text(min) + ", " + number_text(max) + "]";
+  return " in " + std::string(min_exclusive ? "(" : "[") + number_text(min) + ", " + number_text(max) + "]";
 }
 
 std::string choices_text(const std::vector<std::string>& choices) {
@@ -120,10 +128,11 @@ long long integer_value(const std::string& text, const std::string& option, long
   return *v;
 }
 
-double number_value(const std::string& text, const std::string& option, double min, double max) {
+double number_value(const std::string& text, const std::string& option, double min, double max, bool min_exclusive) {
   const auto v = parse_number(text);
-  if (!v || *v < min || *v > max)
-    throw UsageError("--" + option + " expects a number" + number_range_text(min, max) + ", got " + in_quotes(text));
+  if (!v || *v < min || (min_exclusive && *v == min) || *v > max)
+    throw UsageError("--" + option + " expects a number" + number_range_text(min, max, min_exclusive) + ", got " +
+                     in_quotes(text));
   return *v;
 }
 
@@ -211,7 +220,7 @@ void ArgParser::check_value(const OptionSpec& s, const std::string& value) const
       integer_value(value, s.name, s.int_min, s.int_max);
       break;
     case ValueKind::number:
-      number_value(value, s.name, s.num_min, s.num_max);
+      number_value(value, s.name, s.num_min, s.num_max, s.num_min_exclusive);
       break;
     case ValueKind::choice:
       if (std::find(s.choices.begin(), s.choices.end(), value) == s.choices.end())
@@ -305,7 +314,7 @@ int ArgParser::get_int(const std::string& name) const {
 double ArgParser::get_double(const std::string& name) const {
   const OptionSpec& s = spec(name);
   if (s.kind == ValueKind::integer) return double(get_integer(name));
-  if (s.kind == ValueKind::number) return number_value(get(name), name, s.num_min, s.num_max);
+  if (s.kind == ValueKind::number) return number_value(get(name), name, s.num_min, s.num_max, s.num_min_exclusive);
   return number_value(get(name), name);
 }
 
@@ -363,6 +372,10 @@ std::string StagedOutputs::staged(const fs::path& path) {
   const fs::path tmp = path.parent_path() /
                        (path.stem().string() + ".partial-" + std::to_string(::getpid()) + path.extension().string());
   files_.emplace_back(tmp, path);
+  // Created now, so a folder that cannot be written fails before the command's work, naming the
+  // user's path rather than the temporary one.
+  std::ofstream probe(tmp);
+  if (!probe) throw UsageError("cannot write " + path.string() + ": " + std::strerror(errno));
   return tmp.string();
 }
 

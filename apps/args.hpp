@@ -36,8 +36,9 @@ struct OptionSpec {
   ValueKind kind = ValueKind::text;
   long long int_min = std::numeric_limits<long long>::min();  // integer: inclusive range
   long long int_max = std::numeric_limits<long long>::max();
-  double num_min = -std::numeric_limits<double>::infinity();  // number: inclusive range
+  double num_min = -std::numeric_limits<double>::infinity();  // number: inclusive range...
   double num_max = std::numeric_limits<double>::infinity();
+  bool num_min_exclusive = false;         // ...or (num_min, num_max]
   std::vector<std::string> choices = {};  // choice: the accepted values
 };
 
@@ -46,6 +47,9 @@ OptionSpec integer_option(std::string name, std::string help, std::string defaul
                           long long max = std::numeric_limits<int>::max());
 OptionSpec number_option(std::string name, std::string help, std::string default_value, double min,
                          double max = std::numeric_limits<double>::infinity());
+// A number > 0 (and <= max): learning rates, scales.
+OptionSpec positive_number_option(std::string name, std::string help, std::string default_value,
+                                  double max = std::numeric_limits<double>::infinity());
 OptionSpec choice_option(std::string name, std::string help, std::string default_value,
                          std::vector<std::string> choices);
 // --threads N for the commands that compute on the CPU (0: all cores).
@@ -99,7 +103,7 @@ long long integer_value(const std::string& text, const std::string& option,
                         long long max = std::numeric_limits<long long>::max());
 double number_value(const std::string& text, const std::string& option,
                     double min = -std::numeric_limits<double>::infinity(),
-                    double max = std::numeric_limits<double>::infinity());
+                    double max = std::numeric_limits<double>::infinity(), bool min_exclusive = false);
 
 // "a,b,c": the comma-separated items of an option's value; an empty item is a UsageError.
 std::vector<std::string> list_value(const std::string& text, const std::string& option);
@@ -122,7 +126,8 @@ void check_output_file(const std::string& path, const std::string& option, bool 
 std::optional<std::filesystem::path> missing_ancestor(const std::filesystem::path& dir);
 
 // The files and folders a command writes. Write each file to staged(path), a temporary name
-// beside it with the same extension; commit() renames them into place. Destroyed without
+// beside it with the same extension, created at once (call it before the work: a folder that
+// cannot be written is a UsageError naming `path`); commit() renames them into place. Destroyed without
 // commit() (the command failed), it removes the temporary files and the folders create_folder()
 // created, and nothing that existed before.
 class StagedOutputs {

@@ -27,6 +27,8 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr const char* kMarker = "demo.json";  // marks a folder this command wrote
+// Everything the demo writes into --out besides its marker.
+constexpr const char* kOutputs[] = {"dataset", "overlays", "results.md", "images.csv"};
 
 // One test intersection of the paper preset (its test captures only), from `seed`.
 sim::GeneratorSettings demo_settings(const std::string& style, std::uint64_t seed, int threads) {
@@ -74,8 +76,19 @@ int run_demo(const Args& args) {
   const int every = p.get_int("every");
   const int threads = p.get_int("threads");
   if (fs::exists(out) && !fs::is_directory(out)) throw UsageError("--out " + out.string() + " is not a folder");
-  if (fs::exists(out) && !fs::is_empty(out) && !fs::exists(out / kMarker) && !p.has("force"))
-    throw UsageError("--out " + out.string() + " exists and was not made by `trafficloc demo` (use --force to write into it)");
+  const bool made_by_demo = fs::exists(out / kMarker);
+  if (fs::exists(out) && !fs::is_empty(out) && !made_by_demo) {
+    if (!p.has("force"))
+      throw UsageError("--out " + out.string() +
+                       " exists and was not made by `trafficloc demo` (use --force to write into it)");
+    // --force writes beside what the folder holds, never over it: the demo replaces only what
+    // it wrote itself (its marker says so).
+    for (const char* own : kOutputs)
+      if (fs::exists(out / own))
+        throw UsageError(
+            "--out " + out.string() + " already holds " + (out / own).string() +
+            ", which `trafficloc demo` did not write; --force never replaces it (move it or choose another --out)");
+  }
   const sim::GeneratorSettings settings = demo_settings(style, seed, threads > 0 ? threads : 2);
 
   // The model first: a missing or broken model file should fail before minutes of generation.

@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
@@ -19,6 +20,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
 void write_text(const std::string& path, const std::string& text) {
   std::ofstream f(path);
   f << text;
@@ -28,23 +35,32 @@ void write_text(const std::string& path, const std::string& text) {
 
 int run_eval(const Args& args) {
   ArgParser p(
-      "trafficloc eval --data DIR --split T1-T7|T1-T7_hard|T10|val|all [--model FILE] [--focal gt|estimated] [options]\n"
+      "trafficloc eval --data DIR --split T1-T7|T1-T7_hard|T10|val|all [--model FILE] [--focal gt|estimated] "
+      "[options]\n"
       "Localizes every image of a split without ground truth, then compares with the ground truth: median\n"
       "RRE (the paper's Euler sum and the geodesic angle), median RTE, RR (RRE < 10 deg and RTE < 5 m), means,\n"
       "runtime per image, and how well the verdict flags failures. 'val' is the held-out images of the train\n"
       "intersections (for choosing models; the test splits are for reporting).",
-      with_options({{"data", "dataset folder", true, ""},
-       {"split", "T1-T7, T1-T7_hard, T10, val, all (every split but train) or another split of the dataset", true, "all"},
-       {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
-       choice_option("focal", "gt (the images' intrinsics) or estimated", "gt", {"gt", "estimated"}),
-       integer_option("every", "evaluate every K-th image", "1", 1),
-       {"out", "folder for results.md, results.json, images_<split>.csv, cdf.png", true, ""},
-       flag_option("force", "write into an existing --out folder"),
-       choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
-       {"device", "Vulkan device index or name substring", true, ""},
-       threads_option(),
-       flag_option("quiet", "no progress lines")},
-                   localize_option_specs()));
+      with_options(
+          {{"data", "dataset folder", true, ""},
+           {"split", "T1-T7, T1-T7_hard, T10, val, all (every split but train) or another split of the dataset", true,
+            "all"},
+           {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
+           choice_option("focal", "gt (the images' intrinsics) or estimated", "gt", {"gt", "estimated"}),
+           integer_option("every", "evaluate every K-th image", "1", 1),
+           {"out", "folder for results.md, results.json, images_<split>.csv, cdf.png", true, ""},
+           flag_option("force", "write into an existing --out folder"),
+           choice_option("tiles",
+                         "ranked (by the network, as localize does) or gt (the tiles the ground truth associates with "
+                         "each image: the paper's protocol)",
+                         "ranked", {"ranked", "gt"}),
+           flag_option("allow-missing",
+                       "evaluate the intersections present when some of a split's are missing (listed in the results)"),
+           choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
+           {"device", "Vulkan device index or name substring", true, ""},
+           threads_option(),
+           flag_option("quiet", "no progress lines")},
+          localize_option_specs()));
   if (!p.parse(args)) return 0;
   if (p.get("data").empty()) throw UsageError("--data DIR is required");
   const std::string focal = p.get("focal");
@@ -56,7 +72,18 @@ int run_eval(const Args& args) {
   // all: every split of the dataset but train (T1-T7, T1-T7_hard, T10 for generated ones).
   const std::vector<std::string> splits = localize::evaluation_splits_of(p.get("data"), p.get("split"));
 
-  for (const std::string& split : splits) localize::split_images(p.get("data"), split, every);  // fail early
+  const bool allow_missing = p.has("allow-missing");
+  for (const std::string& split : splits)  // fail early
+    localize::split_images(p.get("data"), split, every, 8, allow_missing);
+  // The output files are staged now: an --out that cannot be written fails before the work.
+  StagedOutputs outputs;                      // all the files or none
+  std::map<std::string, std::string> staged;  // file name in --out -> temporary path
+  if (!out.empty()) {
+    outputs.create_folder(out);
+    std::vector<std::string> files = {"results.md", "results.json", "cdf.png"};
+    for (const std::string& split : splits) files.push_back("images_" + split + ".csv");
+    for (const std::string& f : files) staged[f] = outputs.staged(fs::path(out) / f);
+  }
   auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);
@@ -69,6 +96,8 @@ int run_eval(const Args& args) {
     o.split = split;
     o.gt_focal = focal == "gt";
     o.every = every;
+    o.allow_missing = allow_missing;
+    o.gt_tiles = p.get("tiles") == "gt";
     o.localize = localize_options_from(p);
     const double t0 = now_ms();
     if (!quiet)
@@ -79,6 +108,9 @@ int run_eval(const Args& args) {
       };
     results.push_back(localize::evaluate(*net, o));
     if (!quiet) std::fprintf(stderr, "\n");
+    if (!results.back().missing.empty())
+      std::fprintf(stderr, "eval: WARNING: split %s covers only the intersections present: %s missing\n", split.c_str(),
+                   joined(results.back().missing).c_str());
     summaries.push_back(results.back().summary);
   }
   std::string md = results_table_markdown(summaries);
@@ -86,36 +118,48 @@ int run_eval(const Args& args) {
   for (const auto& r : results)
     md += format("| %s | %.0f | %d | %d | %.2f | %.2f |\n", r.summary.split.c_str(), r.mean_runtime_ms,
                  r.verdict.real_failures, r.verdict.flagged, r.verdict.precision(), r.verdict.recall());
+  for (const auto& r : results)
+    if (!r.missing.empty())
+      md += "\n**Split " + r.summary.split + " is incomplete**: missing from the dataset: " + joined(r.missing) + "\n";
   const std::vector<localize::CameraGroup> cameras = localize::camera_groups(results);
   md += "\nBy camera height and pitch:\n\n" + localize::camera_groups_markdown(cameras);
   const localize::LocalizeOptions lo = localize_options_from(p);
   const std::string settings = format("top-tiles %d, frustum-threshold %g, min-groups %d, reprojection-threshold %g, sampling %s, final-solve %s",
                                       lo.top_tiles, lo.frustum_threshold, lo.min_groups, lo.reprojection_threshold,
                                       p.get("sampling").c_str(), p.get("final-solve").c_str());
-  std::printf("model %s, focal %s, every %d\n%s\n\n%s", model_path.c_str(), focal.c_str(), every, settings.c_str(), md.c_str());
+  std::printf("model %s, focal %s, tiles %s, every %d\n%s\n\n%s", model_path.c_str(), focal.c_str(),
+              p.get("tiles").c_str(), every, settings.c_str(), md.c_str());
   if (!out.empty()) {
-    StagedOutputs outputs;  // all the files or none
-    outputs.create_folder(out);
-    write_text(outputs.staged(fs::path(out) / "results.md"), md);
+    write_text(staged.at("results.md"), md);
     nlohmann::json j = nlohmann::json::parse(results_table_json(summaries));
     nlohmann::json extra = nlohmann::json::array();
     for (const auto& r : results)
-      extra.push_back({{"split", r.summary.split}, {"runtime_ms", r.mean_runtime_ms},
-                       {"verdict", {{"real_failures", r.verdict.real_failures}, {"flagged", r.verdict.flagged},
-                                    {"precision", r.verdict.precision()}, {"recall", r.verdict.recall()}}}});
+      extra.push_back({{"split", r.summary.split},
+                       {"runtime_ms", r.mean_runtime_ms},
+                       {"missing_intersections", r.missing},
+                       {"verdict",
+                        {{"real_failures", r.verdict.real_failures},
+                         {"flagged", r.verdict.flagged},
+                         {"precision", r.verdict.precision()},
+                         {"recall", r.verdict.recall()}}}});
     nlohmann::json camera_rows = nlohmann::json::array();
     for (const auto& g : cameras)
       camera_rows.push_back({{"split", g.summary.split}, {"camera_height_m", g.height_m}, {"camera_pitch_deg", g.pitch_deg},
                              {"images", g.summary.images}, {"registration_recall", g.summary.registration_recall},
                              {"no_pose", g.summary.failures}, {"median_rre_euler_deg", g.summary.rre_euler_deg.median},
                              {"median_rte_m", g.summary.rte_m.median}});
-    write_text(outputs.staged(fs::path(out) / "results.json"),
-               nlohmann::json{{"model", model_path}, {"focal", focal}, {"every", every}, {"localize", settings},
-                              {"table", j}, {"splits", extra}, {"cameras", camera_rows}}.dump(2) +
-                   "\n");
-    for (const auto& r : results)
-      localize::write_image_csv(outputs.staged(fs::path(out) / ("images_" + r.summary.split + ".csv")), r.images);
-    localize::write_cdf_plot(outputs.staged(fs::path(out) / "cdf.png"), results);
+    write_text(staged.at("results.json"), nlohmann::json{{"model", model_path},
+                                                         {"focal", focal},
+                                                         {"tiles", p.get("tiles")},
+                                                         {"every", every},
+                                                         {"localize", settings},
+                                                         {"table", j},
+                                                         {"splits", extra},
+                                                         {"cameras", camera_rows}}
+                                                  .dump(2) +
+                                              "\n");
+    for (const auto& r : results) localize::write_image_csv(staged.at("images_" + r.summary.split + ".csv"), r.images);
+    localize::write_cdf_plot(staged.at("cdf.png"), results);
     outputs.commit();
   }
   return 0;

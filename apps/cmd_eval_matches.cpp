@@ -26,17 +26,19 @@ namespace fs = std::filesystem;
 using namespace tensor;
 
 int run_eval_matches(const Args& args) {
-  ArgParser p("trafficloc eval matches --data DIR --split val|T1-T7|... [--model FILE] [--pairs N]\n"
-              "Matching quality against the ground truth over image-tile pairs (each image with its associated tiles).",
-              {{"data", "dataset folder", true, ""},
-               {"split", "split (val: held-out images of the train intersections)", true, "val"},
-               {"model", "model file (default: the shipped model)", true, ""},
-               integer_option("every", "every K-th image of the split", "20", 1),
-               threads_option(),
-               integer_option("top-tiles", "localization: tiles kept after ranking", "3", 1),
-               number_option("frustum-threshold", "localization: in-frustum probability to keep a group", "0.5", 0, 1),
-               integer_option("min-groups", "localization: groups kept at least per tile", "20", 0),
-               flag_option("no-mutual", "localization: no mutual nearest neighbour check")});
+  ArgParser p(
+      "trafficloc eval matches --data DIR --split val|T1-T7|... [--model FILE] [--pairs N]\n"
+      "Matching quality against the ground truth over image-tile pairs (each image with its associated tiles).",
+      {{"data", "dataset folder", true, ""},
+       {"split", "split (val: held-out images of the train intersections)", true, "val"},
+       {"model", "model file (default: the shipped model)", true, ""},
+       integer_option("every", "every K-th image of the split", "20", 1),
+       threads_option(),
+       integer_option("top-tiles", "localization: tiles kept after ranking", "3", 1),
+       number_option("frustum-threshold", "localization: in-frustum probability to keep a group", "0.5", 0, 1),
+       integer_option("min-groups", "localization: groups kept at least per tile", "20", 0),
+       flag_option("no-mutual", "localization: no mutual nearest neighbour check"),
+       flag_option("allow-missing", "measure the intersections present when some of the split's are missing")});
   if (!p.parse(args)) return 0;
   if (p.get("data").empty()) throw UsageError("--data DIR is required");
   localize::LocalizeOptions lo;
@@ -44,7 +46,12 @@ int run_eval_matches(const Args& args) {
   lo.frustum_threshold = float(p.get_double("frustum-threshold"));
   lo.min_groups = p.get_int("min-groups");
   lo.mutual_check = !p.has("no-mutual");
-  const auto work = localize::split_images(p.get("data"), p.get("split"), p.get_int("every"));
+  std::vector<std::string> missing;
+  const auto work =
+      localize::split_images(p.get("data"), p.get("split"), p.get_int("every"), 8, p.has("allow-missing"), &missing);
+  for (const std::string& name : missing)
+    std::fprintf(stderr, "eval matches: WARNING: %s of split %s is missing from the dataset\n", name.c_str(),
+                 p.get("split").c_str());
   auto backend = make_backend("cpu", "", p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);

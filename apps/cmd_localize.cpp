@@ -59,13 +59,15 @@ int run_localize(const Args& args) {
     if (intrinsics.size() != 4) throw UsageError("--intrinsics expects fx,fy,cx,cy, got '" + p.get("intrinsics") + "'");
   }
 
+  StagedOutputs outputs;  // both files or neither, their folders checked before the work
+  const std::string json_tmp = p.get("json").empty() ? "" : outputs.staged(p.get("json"));
+  const std::string overlay_tmp = p.get("overlay").empty() ? "" : outputs.staged(p.get("overlay"));
   const RgbImage image = read_png(p.get("image"));  // any format OpenCV decodes (PNG, JPEG)
   std::optional<Intrinsics> K;
   if (!intrinsics.empty()) {
     K = Intrinsics{intrinsics[0], intrinsics[1], intrinsics[2], intrinsics[3], image.width, image.height};
   } else if (p.has("hfov")) {
     const double deg = p.get_double("hfov");
-    if (!(deg > 1 && deg < 179)) throw UsageError("--hfov expects degrees in (1, 179), got '" + p.get("hfov") + "'");
     K = Intrinsics::from_hfov(image.width, image.height, deg * M_PI / 180);
   }
   if (K) localize::check_intrinsics(*K, image.width, image.height);  // before the slow steps
@@ -78,16 +80,13 @@ int run_localize(const Args& args) {
   const localize::Localization r = localize::localize(*net, image, K, prepared, lo);
 
   std::fputs(localize_summary(r, K.has_value()).c_str(), stdout);
-  StagedOutputs outputs;  // both files or neither
-  if (!p.get("json").empty()) {
-    const std::string path = outputs.staged(p.get("json"));
-    std::ofstream f(path);
+  if (!json_tmp.empty()) {
+    std::ofstream f(json_tmp);
     f << localize_json(r, K.has_value(), model_path).dump(2) << "\n";
     f.close();
     TL_CHECK(f.good(), "cannot write " << p.get("json"));
   }
-  if (!p.get("overlay").empty())
-    write_png(outputs.staged(p.get("overlay")), localize::overlay_picture(image, map, r));
+  if (!overlay_tmp.empty()) write_png(overlay_tmp, localize::overlay_picture(image, map, r));
   outputs.commit();
   return r.verdict == "failed" ? 3 : 0;
 }

@@ -31,7 +31,6 @@ int run_profile(const Args& args) {
   if (!p.parse(args)) return 0;
   if (p.get("map").empty() || p.get("image").empty()) throw UsageError("--map and --image are required");
   const double hfov = p.get_double("hfov");
-  if (!(hfov > 1 && hfov < 179)) throw UsageError("--hfov expects degrees in (1, 179), got '" + p.get("hfov") + "'");
   const int threads = p.get_int("threads");
   check_output_file(p.get("trace"), "trace", true);
   const RgbImage image = read_png(p.get("image"));

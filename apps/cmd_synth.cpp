@@ -146,15 +146,17 @@ int run_synth(const Args& args) {
 }
 
 int run_synth_preview(const Args& args) {
-  ArgParser p("trafficloc synth preview DATASET [--out DIR] [--images N] [--only NAME]\n"
-              "Writes one picture per intersection: camera images with the map projected (coloured by depth)\n"
-              "and a top view of the map with the camera positions.",
-              {{"out", "folder for the pictures (default: DATASET/preview)", true, ""},
-               integer_option("images", "camera images per picture", "4", 1, 16),
-               integer_option("panel-width", "width of each camera image in the picture (pixels)", "512", 64, 4096),
-               integer_option("top-size", "size of the top view (pixels)", "576", 64, 4096),
-               {"only", "only this intersection", true, ""}},
-              {1, 1, "one DATASET folder"});
+  ArgParser p(
+      "trafficloc synth preview DATASET [--out DIR] [--images N] [--only NAME]\n"
+      "Writes one picture per intersection: camera images with the map projected (coloured by depth)\n"
+      "and a top view of the map with the camera positions.",
+      {{"out", "folder for the pictures (default: DATASET/preview)", true, ""},
+       integer_option("images", "camera images per picture", "4", 1, 16),
+       integer_option("panel-width", "width of each camera image in the picture (pixels)", "512", 64, 4096),
+       integer_option("top-size", "size of the top view (pixels)", "576", 64, 4096),
+       {"only", "only this intersection", true, ""},
+       flag_option("force", "overwrite pictures that exist")},
+      {1, 1, "one DATASET folder"});
   if (!p.parse(args)) return 0;
   const io::Dataset dataset(p.positional()[0]);
   const std::string out = p.has("out") ? p.get("out") : (fs::path(dataset.root()) / "preview").string();
@@ -166,6 +168,12 @@ int run_synth_preview(const Args& args) {
     const auto& all = dataset.index().intersections;
     if (std::none_of(all.begin(), all.end(), [&](const auto& e) { return e.name == p.get("only"); }))
       throw UsageError("--only: dataset " + p.positional()[0] + " has no intersection named '" + p.get("only") + "'");
+  }
+  // Every picture this run would write, checked before any is rendered.
+  for (const auto& e : dataset.index().intersections) {
+    if (p.has("only") && e.name != p.get("only")) continue;
+    const fs::path path = fs::path(out) / (e.name + ".png");
+    if (fs::exists(path) && !p.has("force")) throw UsageError(path.string() + " exists (use --force to overwrite)");
   }
   StagedOutputs outputs;
   outputs.create_folder(out);

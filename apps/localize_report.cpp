@@ -32,7 +32,7 @@ std::string localize_summary(const localize::Localization& r, bool focal_given) 
   s += "\n";
   s += format("time          %.0f ms (image encoder %.0f, tiles %.0f, pose %.0f)\n", r.times.total_ms,
               r.times.image_encoder_ms, r.times.tiles_ms, r.times.pose_ms);
-  s += "verdict       " + r.verdict + "\n";
+  s += "verdict       " + r.verdict + (r.verdict_reason.empty() ? "" : " (" + r.verdict_reason + ")") + "\n";
   return s;
 }
 
@@ -40,6 +40,7 @@ nlohmann::json localize_json(const localize::Localization& r, bool focal_given, 
   using nlohmann::json;
   json j;
   j["verdict"] = r.verdict;
+  j["verdict_reason"] = r.verdict_reason;
   j["ok"] = r.ok;
   j["model"] = model_path;
   if (r.ok) {

@@ -14,6 +14,11 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${BUILD_DIR:-$root/build}"
 jobs="${JOBS:-$(nproc)}"
 
+# Each step says what it does and how long it took.
+step_start=0
+step() { step_start=$SECONDS; echo "setup: $*"; }
+step_done() { echo "setup: done in $((SECONDS - step_start)) s"; }
+
 install_packages() {
   local list="${1:-$root/cmake/packages.txt}" wanted missing=()
   mapfile -t wanted < <(grep -v '^\s*#' "$list" | awk 'NF {print $1}')
@@ -24,28 +29,40 @@ install_packages() {
     echo "setup: all ${#wanted[@]} packages already installed"
     return
   fi
-  echo "setup: installing ${#missing[@]} packages: ${missing[*]}"
+  step "installing ${#missing[@]} packages: ${missing[*]}"
   local sudo=""
   if [[ $(id -u) -ne 0 ]]; then sudo="sudo"; fi
   $sudo apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  step_done
 }
 
+# build [TARGET...]: configure, then build the targets (default: everything, tests included).
 build() {
-  cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DTRAFFICLOC_BUILD_TESTS=ON
-  cmake --build "$build_dir" --parallel "$jobs"
+  step "configuring $build_dir (Release)"
+  cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release -DTRAFFICLOC_BUILD_TESTS=ON >/dev/null
+  step_done
+  if (($# > 0)); then step "building $* with $jobs jobs"; else step "building everything (library, tool, tests) with $jobs jobs"; fi
+  local targets=()
+  for t in "$@"; do targets+=(--target "$t"); done
+  cmake --build "$build_dir" --parallel "$jobs" "${targets[@]}"
+  step_done
 }
 
 case "$mode" in
   build)
     install_packages; build ;;
   demo)
-    install_packages; build
-    "$build_dir/trafficloc" demo --out "$build_dir/demo" ;;
+    install_packages; build trafficloc  # only the command line tool: the tests are not needed
+    step "running trafficloc demo (writes $build_dir/demo)"
+    "$build_dir/trafficloc" demo --out "$build_dir/demo"
+    step_done ;;
   test)
     install_packages; build
     cd "$build_dir"
-    ctest --output-on-failure --timeout 900 --parallel "$jobs" ;;
+    step "running the test suite"
+    ctest --output-on-failure --timeout 900 --parallel "$jobs"
+    step_done ;;
   fuzz)
     install_packages; install_packages "$root/cmake/packages-fuzz.txt"
     build_dir="${BUILD_DIR:-$root/build-fuzz}"

@@ -1,7 +1,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <mutex>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/io/image.hpp"
@@ -11,7 +16,29 @@ namespace trafficloc {
 namespace {
 const std::vector<int> kPngParams = {cv::IMWRITE_PNG_COMPRESSION, 6, cv::IMWRITE_PNG_STRATEGY,
                                      cv::IMWRITE_PNG_STRATEGY_DEFAULT};
+
+// libpng and OpenCV print their own lines to stderr for a damaged file ("libpng error: Read
+// Error") before the caller's one-line error: decoding runs with stderr on /dev/null. One decode
+// at a time, since the redirection is process-wide.
+cv::Mat decode_quietly(const std::string& path, int flags) {
+  static std::mutex one_at_a_time;
+  const std::lock_guard<std::mutex> lock(one_at_a_time);
+  std::fflush(stderr);
+  const int saved = ::dup(STDERR_FILENO), null = ::open("/dev/null", O_WRONLY);
+  if (saved >= 0 && null >= 0) ::dup2(null, STDERR_FILENO);
+  cv::Mat m;
+  try {
+    m = cv::imread(path, flags);
+  } catch (const cv::Exception&) {
+    m = cv::Mat();
+  }
+  std::fflush(stderr);
+  if (saved >= 0) ::dup2(saved, STDERR_FILENO);
+  if (saved >= 0) ::close(saved);
+  if (null >= 0) ::close(null);
+  return m;
 }
+}  // namespace
 
 void write_png(const std::string& path, const RgbImage& image) {
   TL_CHECK(image.width > 0 && image.height > 0 &&
@@ -30,7 +57,7 @@ void write_png(const std::string& path, const RgbImage& image) {
 }
 
 RgbImage read_png(const std::string& path) {
-  cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+  cv::Mat bgr = decode_quietly(path, cv::IMREAD_COLOR);
   TL_CHECK(!bgr.empty(), "cannot read image " << path);
   RgbImage out(bgr.cols, bgr.rows);
   cv::Mat rgb(bgr.rows, bgr.cols, CV_8UC3, out.rgb.data());
@@ -62,7 +89,7 @@ void write_depth_png(const std::string& path, const DepthMap& depth) {
 }
 
 DepthMap read_depth_png(const std::string& path) {
-  cv::Mat mm = cv::imread(path, cv::IMREAD_UNCHANGED);
+  cv::Mat mm = decode_quietly(path, cv::IMREAD_UNCHANGED);
   TL_CHECK(!mm.empty(), "cannot read depth image " << path);
   TL_CHECK(mm.type() == CV_16UC1, "depth image " << path << " is not 16-bit grey");
   DepthMap out;

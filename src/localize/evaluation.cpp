@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 
 std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const std::string& data,
                                                                            const std::string& split, int every,
-                                                                           int validation_every_groups) {
+                                                                           int validation_every_groups,
+                                                                           bool allow_missing,
+                                                                           std::vector<std::string>* missing) {
   TL_CHECK(every >= 1, "eval: --every must be positive");
   io::Dataset ds(data);
   const bool val = split == "val";
@@ -33,8 +35,12 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const
   std::vector<std::pair<std::string, std::vector<std::size_t>>> out;
   std::set<std::string> present;  // the split values of the intersections' images, for the error
   int records = 0;
+  std::vector<std::string> absent;
   for (const std::string& name : it->second) {
-    if (!fs::exists(fs::path(ds.folder(name)) / "intersection.json")) continue;  // not generated
+    if (!fs::exists(fs::path(ds.folder(name)) / "intersection.json")) {  // not generated, or removed
+      absent.push_back(name);
+      continue;
+    }
     const io::IntersectionRecord rec = ds.intersection(name);
     ++records;
     for (const io::ImageRecord& im : rec.images) present.insert(im.split);
@@ -48,6 +54,15 @@ std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const
     if (!kept.empty()) out.push_back({name, kept});
   }
   TL_CHECK(records > 0, "eval: split '" << split << "' of " << data << " has no generated images");
+  if (!absent.empty()) {
+    std::string names;
+    for (const std::string& n : absent) names += (names.empty() ? "" : ", ") + n;
+    TL_CHECK(allow_missing,
+             "eval: " << absent.size() << " of the " << it->second.size() << " intersections of split '" << split
+                      << "' are missing from " << data << " (" << names
+                      << "): generate them (trafficloc synth --resume) or pass --allow-missing to evaluate the rest");
+    if (missing) *missing = absent;
+  }
   if (out.empty()) {
     std::string values;
     for (const std::string& v : present) values += (values.empty() ? "" : ", ") + v;
@@ -76,21 +91,34 @@ std::vector<std::string> evaluation_splits_of(const std::string& data, const std
 
 EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
   io::Dataset ds(o.data);
-  const auto work = split_images(o.data, o.split, o.every, o.validation_every_groups);
+  EvalResult r;
+  const auto work = split_images(o.data, o.split, o.every, o.validation_every_groups, o.allow_missing, &r.missing);
   int total = 0, done = 0;
   for (const auto& w : work) total += int(w.second.size());
-  EvalResult r;
   std::vector<std::optional<PoseErrors>> errors;
   double runtime = 0;
   for (const auto& [name, images] : work) {
     const io::IntersectionRecord rec = ds.intersection(name);
     const PointCloud map = ds.map(rec);
     const PreparedMap prepared = prepare_map(net.config, map);
+    // The ground-truth association of each image with the prepared map's tiles (--tiles gt).
+    std::map<std::size_t, std::vector<int>> gt_tiles_of;
+    if (o.gt_tiles) {
+      TL_CHECK(!rec.tiles.empty(),
+               "eval --tiles gt: " << name << " lists no tiles with their images (tiles[] of intersection.json)");
+      for (const io::TileRecord& tr : rec.tiles) {
+        const Tile* t = find_tile(prepared.tiles, tr.min_corner);
+        if (!t) continue;
+        for (int im : tr.images) gt_tiles_of[std::size_t(im)].push_back(int(t - prepared.tiles.data()));
+      }
+    }
     for (std::size_t i : images) {
       const io::ImageRecord& ir = rec.images[i];
       const RgbImage image = ds.image(rec, i);
+      LocalizeOptions lo = o.localize;
+      if (o.gt_tiles) lo.given_tiles = gt_tiles_of[i];  // none: no tile, no pose
       const Localization loc =
-          localize(net, image, o.gt_focal ? std::optional<Intrinsics>(ir.K) : std::nullopt, prepared, o.localize);
+          localize(net, image, o.gt_focal ? std::optional<Intrinsics>(ir.K) : std::nullopt, prepared, lo);
       ImageResult ires;
       ires.intersection = name;
       ires.image = int(i);

@@ -68,12 +68,25 @@ void check_intrinsics(const Intrinsics& K, int width, int height) {
            "the principal point (" << K.cx << ", " << K.cy << ") lies outside the " << width << "x" << height << " image");
 }
 
-std::string verdict_of(const PoseEstimate& pose, std::size_t matches) {
-  if (!pose.ok()) return "failed";
+Verdict verdict_of(const PoseEstimate& pose, std::size_t matches, int image_width, const VerdictThresholds& t) {
+  if (!pose.ok()) return {"failed", pose.reason.empty() ? "no pose" : pose.reason};
   const double n = double(pose.inlier_count()), share = matches ? n / double(matches) : 0;
-  if (n >= 30 && share >= 0.25) return "ok";
-  if (n >= 12) return "uncertain";
-  return "failed";
+  const double reprojection = pose.reprojection.median / std::max(image_width, 1);
+  if (!(reprojection <= t.uncertain_median_reprojection))
+    return {"failed", "median reprojection error " + std::to_string(pose.reprojection.median) + " px"};
+  if (n < t.uncertain_inliers) return {"failed", std::to_string(pose.inlier_count()) + " inliers"};
+  if (n >= t.ok_inliers && share >= t.ok_inlier_share && reprojection <= t.ok_median_reprojection) return {"ok", ""};
+  return {"uncertain",
+          std::to_string(pose.inlier_count()) + " inliers (" + std::to_string(int(std::lround(100 * share))) +
+              " % of the matches), median reprojection error " + std::to_string(pose.reprojection.median) + " px"};
+}
+
+bool camera_inside_map(const Eigen::Vector3d& centre, const PreparedMap& map, double margin) {
+  for (const Tile& t : map.tiles) {
+    const Eigen::Vector3d lo = t.min_corner.cast<double>().array() - margin, hi = lo.array() + t.size + 2 * margin;
+    if ((centre.array() >= lo.array()).all() && (centre.array() <= hi.array()).all()) return true;
+  }
+  return false;
 }
 
 Localization localize(const model::TrafficLocNet& net, const RgbImage& image, const std::optional<Intrinsics>& K,
@@ -82,9 +95,17 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   const model::ModelConfig& c = net.config;
   TL_CHECK(image.width > 0 && image.height > 0, "the image is empty");
   if (K) check_intrinsics(*K, image.width, image.height);
+  const train::ImageWindow win = train::network_window(image.width, image.height, c);
+  // Upsampling a smaller image invents the detail the network matches on.
+  TL_CHECK(win.w * 4 >= c.image_width && win.h * 4 >= c.image_height,
+           "the image is " << image.width << "x" << image.height << ": the network needs at least " << c.image_width / 4
+                           << "x" << c.image_height / 4 << " pixels (a quarter of its " << c.image_width << "x"
+                           << c.image_height << " input per side)");
+  TL_CHECK(o.reprojection_threshold <= kMaxReprojectionShare * image.width,
+           "the reprojection threshold " << o.reprojection_threshold << " px exceeds " << 100 * kMaxReprojectionShare
+                                         << " % of the image width (" << kMaxReprojectionShare * image.width << " px)");
   Backend& be = net.backend();
   NoGradGuard no_grad;
-  const train::ImageWindow win = train::network_window(image.width, image.height, c);
   const RgbImage net_image = crop_resize(image, win.x0, win.y0, win.w, win.h, c.image_width, c.image_height);
   // Network pixels back to the input image (resize_intrinsics' pixel-centre convention).
   const double sx = double(win.w) / c.image_width, sy = double(win.h) / c.image_height;
@@ -149,13 +170,20 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   std::sort(rank.begin(), rank.end(), [&](int a, int b) { return cand[a].score > cand[b].score; });
   std::vector<TileMatches> used;
   std::vector<int> used_tiles;
+  std::vector<std::size_t> used_summary;  // each used tile's entry in out.tiles
+  if (o.given_tiles)
+    for (int t : *o.given_tiles)
+      TL_CHECK(t >= 0 && t < int(cand.size()),
+               "localize: given tile " << t << " of a map with " << cand.size() << " tiles");
   for (int r : rank) {
     TileMatchSummary s;
     s.tile = r;
     s.score = cand[r].score;
     s.groups = int(cand[r].matches.pixels.size());
-    s.used = int(used.size()) < o.top_tiles;
+    s.used = o.given_tiles ? std::find(o.given_tiles->begin(), o.given_tiles->end(), r) != o.given_tiles->end()
+                           : int(used.size()) < o.top_tiles;
     if (s.used) {
+      used_summary.push_back(out.tiles.size());
       used.push_back(cand[r].matches);
       if (o.prosac) used.back().quality = cand[r].confidence;
       used_tiles.push_back(r);
@@ -169,8 +197,12 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   pnp.seed = o.seed;
   FocalSearchOptions focal;
   focal.pnp = pnp;
-  const MultiTileEstimate est = K ? estimate_pose_multi_tile(used, *K, pnp, o.final_solve)
-                                  : estimate_pose_multi_tile_unknown_focal(used, image.width, image.height, focal, o.final_solve);
+  MultiTileEstimate est;
+  if (used.empty())  // given tiles, and the ground truth associates none with this image
+    est.overall.reason = "no tile to match";
+  else
+    est = K ? estimate_pose_multi_tile(used, *K, pnp, o.final_solve)
+            : estimate_pose_multi_tile_unknown_focal(used, image.width, image.height, focal, o.final_solve);
   out.times.pose_ms = ms_since(t0);
   out.pose = est.overall;
   std::vector<std::size_t> offset(used.size() + 1, 0);
@@ -180,13 +212,25 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     out.matches_all.points.insert(out.matches_all.points.end(), used[i].points.begin(), used[i].points.end());
     const auto& conf = cand[used_tiles[i]].confidence;
     out.confidence.insert(out.confidence.end(), conf.begin(), conf.end());
-    if (i < est.per_tile.size()) out.tiles[i].inliers = int(est.per_tile[i].inlier_count());
+    if (i < est.per_tile.size()) out.tiles[used_summary[i]].inliers = int(est.per_tile[i].inlier_count());
   }
   out.inlier.assign(out.matches_all.pixels.size(), 0);
   if (est.overall.ok())
     for (const MatchRef& r : est.overall_inliers) out.inlier[offset[r.tile] + r.match] = 1;
   out.ok = est.overall.ok();
-  out.verdict = verdict_of(est.overall, out.matches_all.pixels.size());
+  Verdict v = verdict_of(est.overall, out.matches_all.pixels.size(), image.width, o.verdict);
+  if (out.ok && !K) {  // the estimated intrinsics pass the same check as given ones
+    try {
+      check_intrinsics(out.pose.K, image.width, image.height);
+    } catch (const Error& e) {
+      v = {"failed", std::string("estimated intrinsics: ") + e.what()};
+    }
+  }
+  if (out.ok && !camera_inside_map(out.pose.centre, map, o.map_margin))
+    v = {"failed",
+         "the camera lies outside the map (more than " + std::to_string(int(o.map_margin)) + " m from every tile)"};
+  out.verdict = v.label;
+  out.verdict_reason = v.reason;
   out.times.total_ms = ms_since(t_start);
   return out;
 }

@@ -145,6 +145,14 @@ FocalEstimate estimate_pose_unknown_focal(const std::vector<Eigen::Vector2d>& pi
     p.status = PoseStatus::no_consensus;
     p.reason = std::to_string(p.inliers.size()) + " inliers after the focal refinement";
   }
+  // The refinement may walk the focal out of the range searched: such a focal is not an estimate.
+  const double hfov_deg = 2 * std::atan(0.5 * width / p.K.fx) / kDegToRad;
+  if (!(std::isfinite(p.K.fx) && p.K.fx > 0 && hfov_deg >= options.min_hfov_deg && hfov_deg <= options.max_hfov_deg)) {
+    p.status = PoseStatus::no_consensus;
+    p.reason = "the refined focal " + std::to_string(p.K.fx) + " px (" + std::to_string(hfov_deg) +
+               " deg field of view) lies outside the searched " + std::to_string(options.min_hfov_deg) + "-" +
+               std::to_string(options.max_hfov_deg) + " deg";
+  }
   finalise_pose_fields(p);
   out.support = p.inliers.size();
   p.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

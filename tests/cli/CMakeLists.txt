@@ -116,7 +116,10 @@ cli_usage(bench_model_profile_json "--profile prints kernel tables and does not 
 cli_usage(bench_model_backends "--backends expects a comma-separated list of cpu or vulkan, got 'gpu'" bench model --backends cpu,gpu)
 cli_usage(train_unknown_option "${nope}" train --data d --out o --nope)
 cli_usage(train_stray "${stray}" train --data d --out o stray)
-cli_usage(train_lr "--lr expects a number >= 0, got 'abc'" train --data d --out o --lr abc)
+cli_usage(train_lr "--lr expects a number > 0, got 'abc'" train --data d --out o --lr abc)
+cli_usage(train_lr_zero "--lr expects a number > 0, got '0'" train --data d --out o --lr 0)
+cli_usage(train_lr_nan "--lr expects a number > 0, got 'nan'" train --data d --out o --lr nan)
+cli_usage(train_max_steps "--max-steps expects an integer >= 0, got '-1'" train --data d --out o --max-steps -1)
 cli_usage(train_epochs "--epochs expects an integer >= 1, got '2.5'" train --data d --out o --epochs 2.5)
 cli_usage(train_preset "--preset expects edge or paper, got 'huge'" train --data d --out o --preset huge)
 cli_usage(train_plot_unknown_option "${nope}" train plot run --nope)
@@ -128,6 +131,9 @@ cli_usage(localize_stray "${stray}" ${loc} stray)
 cli_usage(localize_prior "--prior expects comma-separated numbers, got '1,2,x'" ${loc} --prior 1,2,x)
 cli_usage(localize_intrinsics "--intrinsics expects comma-separated numbers, got '1,2,x,4'" ${loc} --intrinsics 1,2,x,4)
 cli_usage(localize_hfov "--hfov expects a number in [1, 179], got '90deg'" ${loc} --hfov 90deg)
+cli_usage(localize_hfov_zero "--hfov expects a number in [1, 179], got '0'" ${loc} --hfov 0)
+cli_usage(localize_hfov_180 "--hfov expects a number in [1, 179], got '180'" ${loc} --hfov 180)
+cli_usage(localize_reprojection_threshold "--reprojection-threshold expects a number in [0, 100], got '1e300'" ${loc} --reprojection-threshold 1e300)
 cli_usage(localize_top_tiles "--top-tiles expects an integer >= 1, got '0'" ${loc} --top-tiles 0)
 cli_usage(eval_unknown_option "${nope}" eval --data d --nope)
 cli_usage(eval_stray "${stray}" eval --data d stray)
@@ -154,6 +160,17 @@ add_test(NAME cli.failed_runs_leave_nothing
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/failed_runs_leave_nothing.sh ${cli} ${CMAKE_CURRENT_BINARY_DIR}/failed_runs
           ${small} ${inter}/intersection.json)
 set_tests_properties(cli.failed_runs_leave_nothing PROPERTIES FIXTURES_REQUIRED small_dataset)
+
+# Nothing a user wrote is replaced without being asked (demo --force, synth preview), and a split
+# with a missing intersection is not silently a smaller table (eval).
+add_test(NAME cli.user_data_is_kept
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/user_data_is_kept.sh ${cli} ${CMAKE_CURRENT_BINARY_DIR}/user_data ${small})
+set_tests_properties(cli.user_data_is_kept PROPERTIES FIXTURES_REQUIRED small_dataset TIMEOUT 600)
+
+add_test(NAME cli.localize_refusals
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/localize_refusals.sh ${cli} ${CMAKE_CURRENT_BINARY_DIR}/refusals ${inter}/map.pcd
+          ${inter}/images/train_0000.png)
+set_tests_properties(cli.localize_refusals PROPERTIES FIXTURES_REQUIRED small_dataset)
 
 # The parser itself: strict numbers, lists and sizes, positional counts, staged outputs.
 trafficloc_add_test(test_cli_args SOURCES test_args.cpp ${PROJECT_SOURCE_DIR}/apps/args.cpp LABELS cli)

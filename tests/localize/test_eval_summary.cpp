@@ -15,6 +15,7 @@
 
 #include "localize_fixture.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/io/dataset.hpp"
 #include "trafficloc/localize/evaluation.hpp"
 #include "trafficloc/model/model_loading.hpp"
 #include "trafficloc/pose/results_table.hpp"
@@ -170,6 +171,37 @@ TEST(localize, EvalOfRealImagesMatchesItsPerImageResults) {
     EXPECT_EQ(g.summary.images, expected) << g.height_m << " m, " << g.pitch_deg << " deg";
   }
   EXPECT_EQ(grouped, int(r.images.size()));
+}
+
+// --tiles gt: each image is matched against exactly the tiles its ground truth associates with
+// it (the dataset's tiles[]), not the top-ranked ones.
+TEST(localize, GroundTruthTilesAreTheImagesAssociatedTiles) {
+  const test::LocalizeFixture& f = test::localize_fixture();
+  cpu::CpuBackend be(1);
+  const auto net = model::load_model(be, f.trained_model);
+  EvalOptions eo;
+  eo.data = f.dataset;
+  eo.split = "train";
+  eo.every = 5;
+  eo.gt_tiles = true;
+  const EvalResult r = evaluate(*net, eo);
+  ASSERT_FALSE(r.images.empty());
+  const io::Dataset data(f.dataset);
+  const io::IntersectionRecord rec = data.intersection(f.intersection);
+  const std::vector<Tile> tiles = localize::prepare_map(net->config, data.map(rec)).tiles;
+  int compared = 0;
+  for (const ImageResult& im : r.images) {
+    std::vector<int> expected;
+    for (const io::TileRecord& tr : rec.tiles)
+      if (std::find(tr.images.begin(), tr.images.end(), im.image) != tr.images.end())
+        expected.push_back(int(find_tile(tiles, tr.min_corner) - tiles.data()));
+    std::vector<int> got = im.tiles;
+    std::sort(expected.begin(), expected.end());
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, expected) << "image " << im.image;
+    compared += !expected.empty();
+  }
+  EXPECT_GT(compared, 0);
 }
 
 TEST(localize, CameraGroupsSplitTheResultsByHeightAndPitch) {

@@ -213,6 +213,23 @@ TEST(localize, SplitWithoutImagesIsNamed) {
   fs::remove_all(root);
 }
 
+// A split naming an intersection whose folder is missing is an error, not a smaller table;
+// allow_missing evaluates the rest and says which are missing.
+TEST(localize, SplitWithAMissingIntersectionIsAnError) {
+  json splits = default_splits();
+  splits["harbour"] = {"harbour_cam", "quay_cam"};  // quay_cam has no folder
+  const fs::path root = foreign_dataset("missing", splits);
+  const std::string data = root.string();
+  const std::string m = error_of([&] { split_images(data, "harbour", 1); });
+  EXPECT_NE(m.find("1 of the 2 intersections of split 'harbour' are missing"), std::string::npos) << m;
+  EXPECT_NE(m.find("quay_cam"), std::string::npos) << m;
+  EXPECT_NE(m.find("--allow-missing"), std::string::npos) << m;
+  std::vector<std::string> missing;
+  EXPECT_EQ(split_images(data, "harbour", 1, 8, true, &missing), (SplitImages{{"harbour_cam", {0, 2, 4}}}));
+  EXPECT_EQ(missing, std::vector<std::string>{"quay_cam"});
+  fs::remove_all(root);
+}
+
 TEST(localize, EvaluateRunsOnAForeignDataset) {
   const fs::path root = foreign_dataset("eval", default_splits());
   cpu::CpuBackend be(1);

@@ -19,6 +19,12 @@ struct EvalOptions {
   bool gt_focal = true;  // false: the focal is estimated
   int every = 1;         // every K-th image of the split
   int validation_every_groups = 8;  // "val": train images whose capture group is a multiple of this
+  // Evaluate the intersections that exist when some of the split's are missing from the dataset
+  // (a partly generated one); they are listed in EvalResult::missing. false: missing ones throw.
+  bool allow_missing = false;
+  // false: tiles ranked by the network (what a user meets); true: each image against the tiles
+  // the ground truth associates with it (the paper's protocol; needs the dataset's tiles[]).
+  bool gt_tiles = false;
   LocalizeOptions localize;
   std::function<void(int done, int total)> progress;
   // Called after each image with its result, the localization and the inputs (for pictures).
@@ -49,15 +55,19 @@ struct EvalResult {
   std::vector<ImageResult> images;
   VerdictQuality verdict;
   double mean_runtime_ms = 0;
+  std::vector<std::string> missing;  // intersections of the split absent from the dataset (allow_missing)
 };
 
 // The intersections and image indices of a split (any split name the dataset lists; "val" is
 // the held-out images of the train intersections). A split's images are those whose `split` is
 // io::capture_split_of(split). Throws trafficloc::Error, naming the split, when the dataset does
-// not list it or none of its intersections has such an image.
+// not list it, none of its intersections has such an image, or (unless allow_missing) one of its
+// intersections is missing from the dataset; `missing` (when given) receives those names.
 std::vector<std::pair<std::string, std::vector<std::size_t>>> split_images(const std::string& data,
                                                                            const std::string& split, int every,
-                                                                           int validation_every_groups = 8);
+                                                                           int validation_every_groups = 8,
+                                                                           bool allow_missing = false,
+                                                                           std::vector<std::string>* missing = nullptr);
 
 // The splits `eval --split requested` evaluates: {requested} for a named split; for "all" every
 // split the dataset lists except "train", in name order (a generated dataset: T1-T7,

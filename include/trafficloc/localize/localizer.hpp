@@ -38,6 +38,17 @@ struct MapOptions {
 // Throws trafficloc::Error for an empty or non-finite map or one with no tile of enough points.
 PreparedMap prepare_map(const model::ModelConfig& config, const PointCloud& map, const MapOptions& options = {});
 
+// When a pose is ok, uncertain or failed. The share of the matches that are inliers and their
+// median reprojection error (relative to the image width, so it holds at any resolution) both
+// count: an inlier threshold made large lets every match in, and such a pose is wrong.
+struct VerdictThresholds {
+  int ok_inliers = 30;
+  double ok_inlier_share = 0.25;
+  int uncertain_inliers = 12;
+  double ok_median_reprojection = 0.006;         // of the image width (3.1 px at 512)
+  double uncertain_median_reprojection = 0.012;  // above: failed
+};
+
 struct LocalizeOptions {
   int top_tiles = 3;               // tiles kept after ranking
   float frustum_threshold = 0.5f;  // groups with in-frustum probability above this are matched...
@@ -47,6 +58,7 @@ struct LocalizeOptions {
   // (among the groups kept by the in-frustum test).
   bool mutual_check = true;
   // Inlier threshold in pixels of the input image; <= 0: 1 % of the image width (at least 3).
+  // At most kMaxReprojectionShare of the width: larger ones let almost any match in.
   double reprojection_threshold = 0;
   // PnP sampling ordered by the match confidences (PROSAC) instead of uniform. Off: on val it
   // registered fewer images (25.0 % against 30.0 %, docs/accuracy.md); the confidences do not
@@ -55,8 +67,17 @@ struct LocalizeOptions {
   // The final solve on the inliers of the tiles that agree with the leading one (val: 33.6 %
   // against 30.0 % with every tile's inliers), or of all tiles (the paper).
   FinalSolve final_solve = FinalSolve::agreeing_tiles;
+  VerdictThresholds verdict;
+  // When set, these tiles (indices into PreparedMap::tiles) are used instead of the top-ranked
+  // ones: the paper's protocol, which tests an image against the tiles its ground truth
+  // associates with it (eval --tiles gt). Unset: ranking, what a user meets.
+  std::optional<std::vector<int>> given_tiles;
+  // A camera centre farther than this (m) outside the tiles' boxes is not in the map: failed.
+  double map_margin = 25;
   std::uint64_t seed = 1;
 };
+
+inline constexpr double kMaxReprojectionShare = 0.05;  // of the image width
 
 struct TileMatchSummary {
   int tile = 0;          // index into PreparedMap::tiles
@@ -78,11 +99,14 @@ struct Localization {
   std::vector<std::uint8_t> inlier;    // per entry of matches_all: inlier of the final solve
   std::vector<float> confidence;       // per entry of matches_all
   std::string verdict;                 // ok | uncertain | failed
+  std::string verdict_reason;          // why it is not ok (empty when ok)
   StageTimes times;
 };
 
 // K: the input image's intrinsics, or nullopt to estimate the focal. The image may have any
-// size: it is centre-cropped to the network's aspect ratio and resized.
+// size down to a quarter of the network's input per side: it is centre-cropped to the
+// network's aspect ratio and resized. Throws trafficloc::Error for a smaller image, bad
+// intrinsics or a reprojection threshold above kMaxReprojectionShare of the width.
 Localization localize(const model::TrafficLocNet& net, const RgbImage& image, const std::optional<Intrinsics>& K,
                       const PreparedMap& map, const LocalizeOptions& options = {});
 
@@ -90,7 +114,16 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
 // to another image size or put the principal point outside the image.
 void check_intrinsics(const Intrinsics& K, int width, int height);
 
-// ok / uncertain / failed from the final solve's inlier count and share alone.
-std::string verdict_of(const PoseEstimate& pose, std::size_t matches);
+// The camera centre lies within `margin` metres of one of the map's tiles (boxes).
+bool camera_inside_map(const Eigen::Vector3d& centre, const PreparedMap& map, double margin);
+
+struct Verdict {
+  std::string label;   // ok | uncertain | failed
+  std::string reason;  // empty when ok
+};
+// ok / uncertain / failed from the final solve's inliers, their share of the matches and their
+// median reprojection error (image_width: the pixels' image).
+Verdict verdict_of(const PoseEstimate& pose, std::size_t matches, int image_width,
+                   const VerdictThresholds& thresholds = {});
 
 }  // namespace trafficloc::localize
