@@ -56,7 +56,7 @@ GalMasks gal_masks(const PatchGrid& grid, const Intrinsics& K, const Pose& T_cam
       if (!visible[j] && i2p[j] == kGalPositive) i2p[j] = kGalIgnored;
       positives += i2p[j] == kGalPositive;
       masks.p2i[std::size_t(j) * masks.patches + i] =
-          visible[j] ? label(distance, thresholds.d_low, thresholds.d_up) : kGalIgnored;
+          visible[j] ? label(distance, thresholds.d_low, thresholds.d_up) : std::int8_t(kGalIgnored);
     }
     if (positives < thresholds.min_i2p_positives)
       for (int j = 0; j < masks.centres; ++j)

@@ -1,6 +1,7 @@
 #include "trafficloc/train/trainer.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,11 +47,6 @@ struct Scene {
   std::vector<Tile> tiles;  // matching record.tiles
 };
 
-json losses_json(const StepLosses& l) {
-  return {{"gal", l.gal}, {"frustum", l.frustum}, {"coarse", l.coarse}, {"dta", l.dta},
-          {"fine_ce", l.fine_ce}, {"fine_l2", l.fine_l2}};
-}
-
 std::string options_json(const TrainOptions& o) {
   const LossSwitches& s = o.losses;
   return json{{"data", o.data},
@@ -87,8 +83,11 @@ void cut_log_after(const fs::path& log, std::int64_t step) {
   if (!fs::exists(log)) return;
   std::ifstream in(log);
   std::string kept, line;
-  for (bool header = true; std::getline(in, line); header = false)
-    if (header || (!line.empty() && std::stoll(line.substr(0, line.find(','))) <= step)) kept += line + "\n";
+  for (bool header = true; std::getline(in, line); header = false) {
+    long long row_step = 0;
+    const auto [end, ec] = std::from_chars(line.data(), line.data() + line.size(), row_step);
+    if (header || (ec == std::errc() && end != line.data() && row_step <= step)) kept += line + "\n";
+  }
   in.close();
   const fs::path tmp = log.string() + ".tmp";
   std::ofstream(tmp) << kept;
@@ -110,17 +109,15 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   const bool resuming = o.resume && fs::exists(ckpt);
   // A resumed run trains on exactly the intersections it started with (its epochs' pairs are
   // drawn from them): regenerated data must hold them all, and more do not join it.
-  std::vector<std::string> run_intersections;
   if (resuming) {
     const json st = json::parse(nn::read_model_file(ckpt.string()).state_json);
     if (st.contains("intersections")) {
-      run_intersections = st.at("intersections").get<std::vector<std::string>>();
-      for (const std::string& name : run_intersections)
+      names = st.at("intersections").get<std::vector<std::string>>();
+      for (const std::string& name : names)
         TL_CHECK(fs::exists(fs::path(data.folder(name)) / "intersection.json"),
                  "train: the run in " << o.out << " trains on " << name << ", which " << o.data
                                       << " does not hold: generate it first (trafficloc synth --resume --only " << name
                                       << ")");
-      names = run_intersections;
     }
   }
 
