@@ -28,4 +28,11 @@ std::string format(const char* fmt, T... args) {
   return buf;
 }
 
+// "a, b, c".
+inline std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : ", ") + n;
+  return s;
+}
+
 }  // namespace trafficloc::cli

@@ -49,12 +49,9 @@ int run_eval_matches(const Args& args) {
   std::vector<std::string> missing;
   const auto work =
       localize::split_images(p.get("data"), p.get("split"), p.get_int("every"), 8, p.has("allow-missing"), &missing);
-  if (!missing.empty()) {
-    std::string names;
-    for (const std::string& name : missing) names += (names.empty() ? "" : ", ") + name;
+  if (!missing.empty())
     std::fprintf(stderr, "eval matches: WARNING: split %s covers only the intersections present: %s missing\n",
-                 p.get("split").c_str(), names.c_str());
-  }
+                 p.get("split").c_str(), joined(missing).c_str());
   auto backend = make_backend("cpu", "", p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);
