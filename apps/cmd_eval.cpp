@@ -42,7 +42,8 @@ int run_eval(const Args& args) {
            {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
            choice_option("focal", "gt (the images' intrinsics) or estimated", "gt", {"gt", "estimated"}),
            integer_option("every", "evaluate every K-th image", "1", 1),
-           {"out", "folder for results.md, results.json, images_<split>.csv, cdf.png", true, ""},
+           {"out", "folder for results.md, results.json, images_<split>.csv, hypotheses_<split>.csv, cdf.png", true,
+            ""},
            flag_option("force", "write into an existing --out folder"),
            choice_option("tiles",
                          "ranked (by the network, as localize does) or gt (the tiles the ground truth associates with "
@@ -75,7 +76,10 @@ int run_eval(const Args& args) {
   if (!out.empty()) {
     outputs.create_folder(out);
     std::vector<std::string> files = {"results.md", "results.json", "cdf.png"};
-    for (const std::string& split : splits) files.push_back("images_" + split + ".csv");
+    for (const std::string& split : splits) {
+      files.push_back("images_" + split + ".csv");
+      files.push_back("hypotheses_" + split + ".csv");
+    }
     for (const std::string& f : files) staged[f] = outputs.staged(fs::path(out) / f);
   }
   auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
@@ -108,10 +112,13 @@ int run_eval(const Args& args) {
     summaries.push_back(results.back().summary);
   }
   std::string md = results_table_markdown(summaries);
-  md += "\n| split | runtime per image (ms) | real failures | flagged (verdict not ok) | precision | recall |\n|---|---|---|---|---|---|\n";
+  md +=
+      "\n| split | runtime per image (ms) | real failures | flagged (verdict not ok) | precision | recall | "
+      "registered among the hypotheses (oracle) |\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : results)
-    md += format("| %s | %.0f | %d | %d | %.2f | %.2f |\n", r.summary.split.c_str(), r.mean_runtime_ms,
-                 r.verdict.real_failures, r.verdict.flagged, r.verdict.precision(), r.verdict.recall());
+    md += format("| %s | %.0f | %d | %d | %.2f | %.2f | %d of %zu |\n", r.summary.split.c_str(), r.mean_runtime_ms,
+                 r.verdict.real_failures, r.verdict.flagged, r.verdict.precision(), r.verdict.recall(),
+                 r.oracle_registered, r.images.size());
   for (const auto& r : results)
     if (!r.missing.empty())
       md += "\n**Split " + r.summary.split + " is incomplete**: missing from the dataset: " + joined(r.missing) + "\n";
@@ -135,7 +142,8 @@ int run_eval(const Args& args) {
                         {{"real_failures", r.verdict.real_failures},
                          {"flagged", r.verdict.flagged},
                          {"precision", r.verdict.precision()},
-                         {"recall", r.verdict.recall()}}}});
+                         {"recall", r.verdict.recall()}}},
+                       {"oracle_registered", r.oracle_registered}});
     nlohmann::json camera_rows = nlohmann::json::array();
     for (const auto& g : cameras)
       camera_rows.push_back({{"split", g.summary.split}, {"camera_height_m", g.height_m}, {"camera_pitch_deg", g.pitch_deg},
@@ -152,7 +160,10 @@ int run_eval(const Args& args) {
                                                          {"cameras", camera_rows}}
                                                   .dump(2) +
                                               "\n");
-    for (const auto& r : results) localize::write_image_csv(staged.at("images_" + r.summary.split + ".csv"), r.images);
+    for (const auto& r : results) {
+      localize::write_image_csv(staged.at("images_" + r.summary.split + ".csv"), r.images);
+      localize::write_hypotheses_csv(staged.at("hypotheses_" + r.summary.split + ".csv"), r.images);
+    }
     localize::write_cdf_plot(staged.at("cdf.png"), results);
     outputs.commit();
   }

@@ -27,7 +27,25 @@ std::vector<OptionSpec> localize_option_specs() {
       choice_option("sampling", "PnP-RANSAC samples: prosac (most confident matches first) or uniform",
                     d.prosac ? "prosac" : "uniform", {"prosac", "uniform"}),
       choice_option("final-solve", "final PnP on the inliers of the agreeing tiles or of all tiles",
-                    d.final_solve == FinalSolve::agreeing_tiles ? "agreeing" : "all", {"agreeing", "all"})};
+                    d.final_solve == FinalSolve::agreeing_tiles ? "agreeing" : "all", {"agreeing", "all"}),
+      choice_option("pose-choice",
+                    "final pose: the hypothesis with the best dense score (score) or the multi-tile solve's (inliers)",
+                    d.choice == localize::PoseChoice::score ? "score" : "inliers", {"score", "inliers"}),
+      integer_option("hypotheses", "poses of distinct headings kept per solve (pose-choice score)",
+                     std::to_string(d.hypotheses.max_hypotheses), 1, 64),
+      number_option("frustum-weight", "weight of the in-frustum agreement in the pose score",
+                    number_text(d.score.frustum_weight), 0, 100),
+      flag_option("no-camera-prior", "accept any pose, not only an upright roadside camera's"),
+      number_option("max-roll", "camera prior: largest roll from upright (deg)", number_text(d.prior.max_roll_deg), 0,
+                    180),
+      number_option("min-pitch", "camera prior: least downward pitch of the optical axis (deg)",
+                    number_text(d.prior.min_pitch_deg), -90, 90),
+      number_option("max-pitch", "camera prior: largest downward pitch (deg)", number_text(d.prior.max_pitch_deg), -90,
+                    90),
+      number_option("min-height", "camera prior: least height above the map's ground (m)",
+                    number_text(d.prior.min_height), -1000, 1000),
+      number_option("max-height", "camera prior: largest height above the map's ground (m)",
+                    number_text(d.prior.max_height), -1000, 1000)};
 }
 
 localize::LocalizeOptions localize_options_from(const ArgParser& p) {
@@ -38,6 +56,19 @@ localize::LocalizeOptions localize_options_from(const ArgParser& p) {
   o.reprojection_threshold = p.get_double("reprojection-threshold");
   o.prosac = p.get("sampling") == "prosac";
   o.final_solve = p.get("final-solve") == "agreeing" ? FinalSolve::agreeing_tiles : FinalSolve::all_tiles;
+  o.choice = p.get("pose-choice") == "score" ? localize::PoseChoice::score : localize::PoseChoice::inliers;
+  o.hypotheses.max_hypotheses = p.get_int("hypotheses");
+  o.score.frustum_weight = p.get_double("frustum-weight");
+  o.prior.enabled = !p.has("no-camera-prior");
+  o.prior.max_roll_deg = p.get_double("max-roll");
+  o.prior.min_pitch_deg = p.get_double("min-pitch");
+  o.prior.max_pitch_deg = p.get_double("max-pitch");
+  o.prior.min_height = p.get_double("min-height");
+  o.prior.max_height = p.get_double("max-height");
+  if (o.prior.min_pitch_deg > o.prior.max_pitch_deg)
+    throw UsageError("--min-pitch " + p.get("min-pitch") + " is above --max-pitch " + p.get("max-pitch"));
+  if (o.prior.min_height > o.prior.max_height)
+    throw UsageError("--min-height " + p.get("min-height") + " is above --max-height " + p.get("max-height"));
   return o;
 }
 

@@ -9,7 +9,7 @@
 namespace trafficloc::cli {
 
 // --top-tiles, --frustum-threshold, --min-groups, --reprojection-threshold, --sampling,
-// --final-solve, with LocalizeOptions' defaults.
+// --final-solve, the pose choice and the camera prior, with LocalizeOptions' defaults.
 std::vector<OptionSpec> localize_option_specs();
 
 localize::LocalizeOptions localize_options_from(const ArgParser& p);

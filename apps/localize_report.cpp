@@ -7,11 +7,8 @@
 namespace trafficloc::cli {
 
 Eigen::Vector3d yaw_pitch_roll_deg(const Pose& T) {
-  const Eigen::Matrix3d R_world_cam = T.R.transpose();
-  const Eigen::Vector3d fwd = R_world_cam.col(2), right = R_world_cam.col(0);
-  const double deg = 180.0 / M_PI;
-  return {std::atan2(fwd.y(), fwd.x()) * deg, std::asin(std::clamp(-fwd.z(), -1.0, 1.0)) * deg,
-          std::asin(std::clamp(-right.z(), -1.0, 1.0)) * deg};
+  const CameraAttitude a = camera_attitude(T);
+  return {a.heading_deg, a.pitch_deg, a.roll_deg};
 }
 
 std::string localize_summary(const localize::Localization& r, bool focal_given) {
@@ -32,6 +29,10 @@ std::string localize_summary(const localize::Localization& r, bool focal_given) 
   s += "\n";
   s += format("time          %.0f ms (image encoder %.0f, tiles %.0f, pose %.0f)\n", r.times.total_ms,
               r.times.image_encoder_ms, r.times.tiles_ms, r.times.pose_ms);
+  if (!r.hypotheses.empty())
+    s += format("score         %.1f (similarity %.1f, in-frustum %.1f; best of %zu hypotheses, from %s)\n",
+                r.score.total, r.score.similarity, r.score.frustum, r.hypotheses.size(),
+                r.hypotheses.front().source.c_str());
   s += "verdict       " + r.verdict + (r.verdict_reason.empty() ? "" : " (" + r.verdict_reason + ")") + "\n";
   return s;
 }
@@ -66,6 +67,20 @@ nlohmann::json localize_json(const localize::Localization& r, bool focal_given, 
   for (const auto& t : r.tiles)
     tiles.push_back({{"tile", t.tile}, {"score", t.score}, {"groups", t.groups}, {"used", t.used}, {"inliers", t.inliers}});
   j["tiles"] = tiles;
+  j["score"] = {{"total", r.score.total},
+                {"similarity", r.score.similarity},
+                {"frustum", r.score.frustum},
+                {"groups_in_image", r.score.groups_in_image}};
+  json hypotheses = json::array();
+  for (const auto& h : r.hypotheses) {
+    const Eigen::Vector3d ypr = yaw_pitch_roll_deg(h.pose.T_cam_world);
+    hypotheses.push_back({{"source", h.source},
+                          {"score", h.score.total},
+                          {"inliers", h.pose.inlier_count()},
+                          {"position", {h.pose.centre.x(), h.pose.centre.y(), h.pose.centre.z()}},
+                          {"yaw_pitch_roll_deg", {ypr.x(), ypr.y(), ypr.z()}}});
+  }
+  j["hypotheses"] = hypotheses;
   j["times_ms"] = {{"image_encoder", r.times.image_encoder_ms}, {"tiles", r.times.tiles_ms},
                    {"pose", r.times.pose_ms}, {"total", r.times.total_ms}};
   return j;

@@ -16,6 +16,7 @@ trafficloc_add_module(geometry
     augmentation.cpp
     correspondences.cpp
     gal_masks.cpp
+    ground_height.cpp
   PUBLIC_LIBS Eigen3::Eigen trafficloc::core
   PRIVATE_LIBS ${PCL_LIBRARIES})
 target_include_directories(trafficloc_geometry SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})

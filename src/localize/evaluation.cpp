@@ -123,6 +123,19 @@ EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
       ires.intersection = name;
       ires.image = int(i);
       if (loc.ok) ires.errors = pose_errors(ir.T_cam_world, loc.pose.T_cam_world);
+      ires.score = loc.score;
+      const RecallThresholds recall;
+      bool any_registered = false;
+      for (const PoseHypothesis& h : loc.hypotheses) {
+        HypothesisResult hr{h.source, int(h.pose.inlier_count()), h.score,
+                            pose_errors(ir.T_cam_world, h.pose.T_cam_world)};
+        hr.registered = hr.errors.rre_euler_deg <= recall.max_rre_deg && hr.errors.rte_m <= recall.max_rte_m;
+        any_registered = any_registered || hr.registered;
+        ires.hypotheses.push_back(std::move(hr));
+      }
+      if (loc.hypotheses.empty() && ires.errors)
+        any_registered = ires.errors->rre_euler_deg <= recall.max_rre_deg && ires.errors->rte_m <= recall.max_rte_m;
+      r.oracle_registered += any_registered;
       ires.verdict = loc.verdict;
       ires.inliers = int(loc.pose.inlier_count());
       ires.matches = int(loc.matches_all.pixels.size());
@@ -193,6 +206,21 @@ void write_image_csv(const std::string& path, const std::vector<ImageResult>& im
     f << ',' << r.focal << ',' << r.focal_gt << ',' << r.times.image_encoder_ms << ',' << r.times.tiles_ms << ','
       << r.times.pose_ms << ',' << r.times.total_ms << ',' << r.camera_height_m << ',' << r.camera_pitch_deg << '\n';
   }
+  TL_CHECK(f.good(), "cannot write " << path);
+}
+
+void write_hypotheses_csv(const std::string& path, const std::vector<ImageResult>& images) {
+  std::ofstream f(path);
+  TL_CHECK(f, "cannot write " << path);
+  f << "intersection,image,rank,source,inliers,score,similarity,frustum,groups_in_image,rre_euler_deg,rte_m,"
+       "registered\n";
+  for (const ImageResult& r : images)
+    for (std::size_t k = 0; k < r.hypotheses.size(); ++k) {
+      const HypothesisResult& h = r.hypotheses[k];
+      f << r.intersection << ',' << r.image << ',' << k << ',' << h.source << ',' << h.inliers << ',' << h.score.total
+        << ',' << h.score.similarity << ',' << h.score.frustum << ',' << h.score.groups_in_image << ','
+        << h.errors.rre_euler_deg << ',' << h.errors.rte_m << ',' << (h.registered ? 1 : 0) << '\n';
+    }
   TL_CHECK(f.good(), "cannot write " << path);
 }
 

@@ -20,6 +20,37 @@ double ms_since(std::chrono::steady_clock::time_point t) {
 }
 double sigmoid(double x) { return 1.0 / (1.0 + std::exp(-x)); }
 
+// The network's evidence about one tile: its groups in the world and, per group, the in-frustum
+// probability and the softmax over patches of the coarse similarity (the pose score's input).
+TileEvidence tile_evidence(const model::TileInput& input, const TileNormalisation& norm,
+                           const std::vector<float>& logits, const std::vector<float>& similarity, int patches,
+                           float temperature) {
+  TileEvidence e;
+  const std::size_t m = logits.size();
+  e.centres.reserve(m);
+  for (std::size_t g = 0; g < m; ++g) {
+    e.centres.push_back(norm.to_world(input.groups.centres[g]).cast<double>());
+    e.in_frustum.push_back(float(sigmoid(logits[g])));
+  }
+  e.patch_probability.resize(m * std::size_t(patches));
+  for (std::size_t g = 0; g < m; ++g) {
+    const float* r = &similarity[g * patches];
+    float* p = &e.patch_probability[g * patches];
+    const float top = *std::max_element(r, r + patches);
+    double sum = 0;
+    for (int q = 0; q < patches; ++q) sum += p[q] = std::exp((r[q] - top) / temperature);
+    for (int q = 0; q < patches; ++q) p[q] = float(p[q] / sum);
+  }
+  return e;
+}
+
+// Rotation angle (deg) between two poses and the distance (m) between their centres.
+bool same_pose(const PoseEstimate& a, const PoseEstimate& b) {
+  const Eigen::Matrix3d d = a.T_cam_world.R * b.T_cam_world.R.transpose();
+  const double angle = std::acos(std::clamp(0.5 * (d.trace() - 1), -1.0, 1.0)) * 180.0 / 3.14159265358979;
+  return angle < 1.0 && (a.centre - b.centre).norm() < 0.25;
+}
+
 // The groups of `rows` (similarity rows of `patches` values) that are their best patch's best group.
 std::vector<int32_t> mutual_nearest(const std::vector<float>& sim, int patches, const std::vector<int32_t>& rows) {
   std::vector<int> best_patch(rows.size());
@@ -37,12 +68,48 @@ std::vector<int32_t> mutual_nearest(const std::vector<float>& sim, int patches, 
   return kept;
 }
 
+// The candidates: the multi-tile solve's pose, the best poses of distinct headings of every used
+// tile and of all matches together; each refined on all matches (duplicates dropped) and scored,
+// best score first.
+template <typename ScoreFn>
+std::vector<PoseHypothesis> choose_hypotheses(const MultiTileEstimate& est, const std::vector<TileMatches>& used,
+                                              const std::vector<int>& used_tiles, const TileMatches& all,
+                                              const Intrinsics& K, const PnpOptions& pnp, const HypothesisOptions& h,
+                                              ScoreFn&& score) {
+  std::vector<std::pair<Pose, std::string>> starts{{est.overall.T_cam_world, "final solve"}};
+  auto add = [&](const std::vector<Eigen::Vector2d>& pixels, const std::vector<Eigen::Vector3d>& points,
+                 std::uint64_t seed, const std::string& name) {
+    PnpOptions po = pnp;
+    po.seed = seed;
+    const std::vector<PoseEstimate> found = estimate_pose_hypotheses(pixels, points, K, po, h);
+    for (std::size_t k = 0; k < found.size(); ++k)
+      starts.push_back({found[k].T_cam_world, k ? name + " heading " + std::to_string(k) : name});
+  };
+  for (std::size_t i = 0; i < used.size(); ++i)
+    add(used[i].pixels, used[i].points, pnp.seed + i, "tile " + std::to_string(used_tiles[i]));
+  if (used.size() > 1) add(all.pixels, all.points, pnp.seed + used.size() + 1, "all matches");
+
+  std::vector<PoseHypothesis> out;
+  for (const auto& [T, source] : starts) {
+    PoseEstimate e = pose_on_matches(T, all.pixels, all.points, K, pnp);
+    if (!e.ok()) continue;
+    if (std::any_of(out.begin(), out.end(), [&](const PoseHypothesis& o) { return same_pose(o.pose, e); })) continue;
+    e.ransac_iterations = est.overall.ransac_iterations;
+    const PoseScore s = score(e.T_cam_world);
+    out.push_back({std::move(e), s, source});
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.score.total > b.score.total; });
+  return out;
+}
+
 }  // namespace
 
 PreparedMap prepare_map(const model::ModelConfig& config, const PointCloud& map, const MapOptions& options) {
   TL_CHECK(!map.empty(), "the map has no points");
   for (const Eigen::Vector3f& p : map.xyz) TL_CHECK(p.allFinite(), "the map has a non-finite point");
   PreparedMap out;
+  out.ground = GroundHeight(map);
   for (Tile& t : make_tiles(map, options.tiling)) {
     if (options.prior) {
       const Eigen::Vector3f c = t.centre();
@@ -101,6 +168,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
            "the image is " << image.width << "x" << image.height << ": the network needs at least " << c.image_width / 4
                            << "x" << c.image_height / 4 << " pixels (a quarter of its " << c.image_width << "x"
                            << c.image_height << " input per side)");
+  check_camera_prior(o.prior);
   TL_CHECK(o.reprojection_threshold <= kMaxReprojectionShare * image.width,
            "the reprojection threshold " << o.reprojection_threshold << " px exceeds " << 100 * kMaxReprojectionShare
                                          << " % of the image width (" << kMaxReprojectionShare * image.width << " px)");
@@ -122,8 +190,10 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     TileMatches matches;
     std::vector<float> confidence;
     double score = 0;
+    std::optional<TileEvidence> evidence;  // kept for the tiles that may be used
   };
   std::vector<Candidate> cand(map.tiles.size());
+  std::vector<std::size_t> with_evidence;
   const int w = c.window, fw = c.fine_width(), fh = c.fine_height();
   for (std::size_t ti = 0; ti < map.tiles.size(); ++ti) {
     const model::TileOutput t = net.match_tile(enc, map.inputs[ti], false);
@@ -135,7 +205,8 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     std::vector<int32_t> rows;
     for (int g : order)
       if (sigmoid(logit[g]) > o.frustum_threshold || int(rows.size()) < o.min_groups) rows.push_back(g);
-    if (o.mutual_check) rows = mutual_nearest(t.similarity.to_host(), c.patches(), rows);
+    const std::vector<float> sim = t.similarity.to_host();
+    if (o.mutual_check) rows = mutual_nearest(sim, c.patches(), rows);
     if (rows.empty()) continue;
     const int k = int(rows.size());
     const Tensor maps = scale(reshape(gather_rows(t.similarity, rows), {k, c.grid_rows(), c.grid_cols()}),
@@ -160,6 +231,22 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
       cd.matches.points.push_back(norm.to_world(map.inputs[ti].groups.centres[std::size_t(rows[i])]).cast<double>());
       cd.confidence.push_back(p * std::max(0.f, best[i]));
       if (p > o.frustum_threshold) cd.score += p * std::max(0.f, best[i]);
+    }
+    if (o.choice == PoseChoice::score) {
+      // Evidence only for the tiles ranked high enough so far (or given): bounded memory on a
+      // large map.
+      const bool given =
+          o.given_tiles && std::find(o.given_tiles->begin(), o.given_tiles->end(), int(ti)) != o.given_tiles->end();
+      if (given || !o.given_tiles) {
+        cd.evidence = tile_evidence(map.inputs[ti], norm, logit, sim, c.patches(), c.coarse_temperature);
+        with_evidence.push_back(ti);
+      }
+      if (!o.given_tiles && int(with_evidence.size()) > o.top_tiles) {
+        auto lowest = std::min_element(with_evidence.begin(), with_evidence.end(),
+                                       [&](std::size_t a, std::size_t b) { return cand[a].score < cand[b].score; });
+        cand[*lowest].evidence.reset();
+        with_evidence.erase(lowest);
+      }
     }
   }
   out.times.tiles_ms = ms_since(t0);
@@ -195,6 +282,8 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   PnpOptions pnp;
   pnp.reprojection_threshold = o.reprojection_threshold > 0 ? o.reprojection_threshold : std::max(3.0, 0.01 * image.width);
   pnp.seed = o.seed;
+  if (o.prior.enabled)
+    pnp.admissible = [&](const Pose& T) { return camera_prior_violation(o.prior, T, &map.ground).empty(); };
   FocalSearchOptions focal;
   focal.pnp = pnp;
   MultiTileEstimate est;
@@ -215,10 +304,34 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     if (i < est.per_tile.size()) out.tiles[used_summary[i]].inliers = int(est.per_tile[i].inlier_count());
   }
   out.inlier.assign(out.matches_all.pixels.size(), 0);
-  if (est.overall.ok())
+  if (o.choice == PoseChoice::score && est.overall.ok()) {
+    t0 = std::chrono::steady_clock::now();
+    std::vector<TileEvidence> evidence;
+    for (int r : used_tiles)
+      if (cand[r].evidence) evidence.push_back(std::move(*cand[r].evidence));
+    // The network image's intrinsics (input pixels -> network pixels, as to_input inverted).
+    const Intrinsics& Ku = est.overall.K;
+    const Intrinsics K_net{
+        Ku.fx / sx,    Ku.fy / sy,    (Ku.cx - win.x0 + 0.5) / sx - 0.5, (Ku.cy - win.y0 + 0.5) / sy - 0.5,
+        c.image_width, c.image_height};
+    const PatchGrid grid{c.patch_stride, c.grid_cols(), c.grid_rows()};
+    out.hypotheses = choose_hypotheses(est, used, used_tiles, out.matches_all, Ku, pnp, o.hypotheses,
+                                       [&](const Pose& T) { return score_pose(evidence, T, K_net, grid, o.score); });
+    out.times.pose_ms += ms_since(t0);
+    if (!out.hypotheses.empty()) {
+      out.pose = out.hypotheses.front().pose;
+      out.score = out.hypotheses.front().score;
+      for (auto i : out.pose.inliers) out.inlier[i] = 1;
+    }
+  } else if (est.overall.ok()) {
     for (const MatchRef& r : est.overall_inliers) out.inlier[offset[r.tile] + r.match] = 1;
-  out.ok = est.overall.ok();
-  Verdict v = verdict_of(est.overall, out.matches_all.pixels.size(), image.width, o.verdict);
+  }
+  out.ok = out.pose.ok();
+  Verdict v = verdict_of(out.pose, out.matches_all.pixels.size(), image.width, o.verdict);
+  if (out.ok) {
+    if (const std::string why = camera_prior_violation(o.prior, out.pose.T_cam_world, &map.ground); !why.empty())
+      v = {"failed", "not a roadside camera: " + why};
+  }
   if (out.ok && !K) {  // the estimated intrinsics pass the same check as given ones
     try {
       check_intrinsics(out.pose.K, image.width, image.height);

@@ -9,6 +9,8 @@ trafficloc_add_module(pose
     refine.cpp
     focal_search.cpp
     multi_tile.cpp
+    camera_prior.cpp
+    pose_hypotheses.cpp
     metrics.cpp
     results_table.cpp
     synthetic.cpp

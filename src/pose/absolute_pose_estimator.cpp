@@ -40,10 +40,14 @@ double msac_score(const std::vector<Eigen::Vector2d>& pixels,
 }
 
 AbsolutePoseEstimator::AbsolutePoseEstimator(const std::vector<Eigen::Vector2d>& pixels,
-                                             const std::vector<Eigen::Vector3d>& points,
-                                             const Intrinsics& K, double threshold_px)
-    : pixels_(pixels), points_(points), K_(K), threshold_(threshold_px),
-      threshold2_(threshold_px * threshold_px) {
+                                             const std::vector<Eigen::Vector3d>& points, const Intrinsics& K,
+                                             double threshold_px, std::function<bool(const Pose&)> admissible)
+    : pixels_(pixels),
+      points_(points),
+      K_(K),
+      threshold_(threshold_px),
+      threshold2_(threshold_px * threshold_px),
+      admissible_(std::move(admissible)) {
   bearings_.reserve(pixels.size());
   for (const auto& p : pixels)
     bearings_.emplace_back((p.x() - K.cx) / K.fx, (p.y() - K.cy) / K.fy, 1.0);
@@ -54,6 +58,7 @@ void AbsolutePoseEstimator::minimal_solve(const std::uint32_t* sample,
   const Eigen::Vector3d b[3] = {bearings_[sample[0]], bearings_[sample[1]], bearings_[sample[2]]};
   const Eigen::Vector3d X[3] = {points_[sample[0]], points_[sample[1]], points_[sample[2]]};
   solve_p3p(b, X, models);
+  if (admissible_) std::erase_if(models, [&](const Pose& m) { return !admissible_(m); });
 }
 
 double AbsolutePoseEstimator::score(const Pose& model, std::size_t& inlier_count) const {
@@ -95,7 +100,9 @@ int AbsolutePoseEstimator::polish(Pose& model, int max_rounds) const {
 
 void AbsolutePoseEstimator::local_optimise(Pose& model) const {
   // From the minimal model: LM on its inliers, re-selection, until the inlier set is stable.
+  const Pose start = model;
   polish(model, 10);
+  if (!admissible(model)) model = start;
 }
 
 }  // namespace trafficloc::detail

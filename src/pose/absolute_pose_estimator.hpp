@@ -4,6 +4,7 @@
 // optimisation (polish(), also the final refinement of estimate_pose).
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 #include "trafficloc/geometry/camera.hpp"
@@ -15,14 +16,14 @@ class AbsolutePoseEstimator {
   using Model = Pose;
   static constexpr int kSampleSize = 3;
 
-  AbsolutePoseEstimator(const std::vector<Eigen::Vector2d>& pixels,
-                        const std::vector<Eigen::Vector3d>& points, const Intrinsics& K,
-                        double threshold_px);
+  AbsolutePoseEstimator(const std::vector<Eigen::Vector2d>& pixels, const std::vector<Eigen::Vector3d>& points,
+                        const Intrinsics& K, double threshold_px, std::function<bool(const Pose&)> admissible = {});
 
   std::size_t num_data() const { return points_.size(); }
   void minimal_solve(const std::uint32_t* sample, std::vector<Pose>& models) const;
   double score(const Pose& model, std::size_t& inlier_count) const;
-  void local_optimise(Pose& model) const;
+  void local_optimise(Pose& model) const;  // undone when it leaves the admissible set
+  bool admissible(const Pose& model) const { return !admissible_ || admissible_(model); }
 
   std::vector<std::uint32_t> inliers(const Pose& model) const;
 
@@ -39,6 +40,7 @@ class AbsolutePoseEstimator {
   Intrinsics K_;
   double threshold_, threshold2_;
   std::vector<Eigen::Vector3d> bearings_;  // K^-1 (u, v, 1), for the minimal solver
+  std::function<bool(const Pose&)> admissible_;  // empty: every pose
 };
 
 // MSAC score of a pose on matches: the sum over matches of min(e^2, threshold^2), e the

@@ -110,7 +110,7 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels, const std
     return finish(PoseStatus::too_few_matches, std::to_string(pixels.size()) + " matches; a pose needs at least 4");
   if (auto why = detail::degeneracy(points, nullptr); !why.empty()) return finish(PoseStatus::degenerate, why);
 
-  detail::AbsolutePoseEstimator estimator(pixels, points, K, options.reprojection_threshold);
+  detail::AbsolutePoseEstimator estimator(pixels, points, K, options.reprojection_threshold, options.admissible);
   Pose pose;
   if (options.estimator == PnpEstimator::lo_ransac) {
     RansacOptions ro;
@@ -138,7 +138,11 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels, const std
 
   // LM to convergence on the inliers, then re-select them; repeat while the set changes. A round
   // is kept when it lowers the MSAC score, even if it keeps a few fewer inliers.
-  if (options.refine) estimator.polish(pose, 10);
+  if (options.refine) {
+    const Pose start = pose;
+    estimator.polish(pose, 10);
+    if (!estimator.admissible(pose)) pose = start;
+  }
   std::vector<std::uint32_t> inliers = estimator.inliers(pose);
   out.T_cam_world = pose;
   out.inliers = inliers;

@@ -31,6 +31,15 @@ struct EvalOptions {
   std::function<void(const ImageResult&, const Localization&, const RgbImage& image, const PointCloud& map)> on_image;
 };
 
+// One pose hypothesis of an image against its ground truth (PoseChoice::score).
+struct HypothesisResult {
+  std::string source;
+  int inliers = 0;
+  PoseScore score;
+  PoseErrors errors;
+  bool registered = false;  // within the recall thresholds
+};
+
 struct ImageResult {
   std::string intersection;
   int image = 0;                     // index in the intersection record
@@ -41,6 +50,8 @@ struct ImageResult {
   double focal = 0, focal_gt = 0;
   double camera_height_m = 0, camera_pitch_deg = 0;  // of the ground-truth camera
   StageTimes times;
+  PoseScore score;                           // of the chosen pose
+  std::vector<HypothesisResult> hypotheses;  // best score first; [0] is the chosen pose
 };
 
 struct VerdictQuality {
@@ -56,6 +67,9 @@ struct EvalResult {
   VerdictQuality verdict;
   double mean_runtime_ms = 0;
   std::vector<std::string> missing;  // intersections of the split absent from the dataset (allow_missing)
+  // Images with a registered pose among their hypotheses (the oracle: what a perfect choice
+  // among them would register).
+  int oracle_registered = 0;
 };
 
 // The intersections and image indices of a split (any split name the dataset lists; "val" is
@@ -87,6 +101,8 @@ std::string camera_groups_markdown(const std::vector<CameraGroup>& groups);
 
 // Per-image CSV and a CDF plot (RRE and RTE) of one or more splits.
 void write_image_csv(const std::string& path, const std::vector<ImageResult>& images);
+// One row per hypothesis of every image: its source, inliers, score terms and errors.
+void write_hypotheses_csv(const std::string& path, const std::vector<ImageResult>& images);
 void write_cdf_plot(const std::string& path, const std::vector<EvalResult>& results);
 
 }  // namespace trafficloc::localize

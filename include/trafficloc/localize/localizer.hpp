@@ -4,19 +4,26 @@
 // image is encoded once and matched against every tile; tiles are ranked by the network's own
 // outputs (in-frustum probabilities times match similarities); each kept tile's groups give
 // coarse (window soft-argmax) then fine (soft-argmax in a w x w window) pixels; PnP-RANSAC runs
-// per tile and once more on the union of their inliers.
+// per tile and once more on the union of their inliers. With hypothesis scoring (the default),
+// the best poses of distinct headings of every tile and of all matches together, each refined
+// on all the matches, compete on a dense score from the network's outputs (pose_score.hpp);
+// every hypothesis must satisfy the roadside camera prior (camera_prior.hpp).
 #include <Eigen/Core>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "trafficloc/geometry/camera.hpp"
+#include "trafficloc/geometry/ground_height.hpp"
 #include "trafficloc/geometry/point_cloud.hpp"
 #include "trafficloc/geometry/tiling.hpp"
 #include "trafficloc/io/image.hpp"
+#include "trafficloc/localize/pose_score.hpp"
 #include "trafficloc/model/trafficloc_net.hpp"
+#include "trafficloc/pose/camera_prior.hpp"
 #include "trafficloc/pose/multi_tile.hpp"
 #include "trafficloc/pose/pnp_ransac.hpp"
+#include "trafficloc/pose/pose_hypotheses.hpp"
 
 namespace trafficloc::localize {
 
@@ -25,6 +32,7 @@ struct PreparedMap {
   std::vector<Tile> tiles;
   std::vector<model::TileInput> inputs;
   std::vector<TileNormalisation> normalisations;
+  GroundHeight ground;  // of the whole map: the camera prior's height above the ground
 };
 
 struct MapOptions {
@@ -47,6 +55,12 @@ struct VerdictThresholds {
   int uncertain_inliers = 12;
   double ok_median_reprojection = 0.006;         // of the image width (3.1 px at 512)
   double uncertain_median_reprojection = 0.012;  // above: failed
+};
+
+// How the final pose is chosen among the hypotheses.
+enum class PoseChoice {
+  inliers,  // the multi-tile solve's pose: the most inliers (the paper)
+  score,    // the hypothesis with the best dense score (pose_score.hpp)
 };
 
 struct LocalizeOptions {
@@ -74,6 +88,10 @@ struct LocalizeOptions {
   std::optional<std::vector<int>> given_tiles;
   // A camera centre farther than this (m) outside the tiles' boxes is not in the map: failed.
   double map_margin = 25;
+  CameraPrior prior;  // enabled by default; prior.enabled = false switches it off
+  PoseChoice choice = PoseChoice::score;
+  HypothesisOptions hypotheses;  // per solve (each used tile, all matches together)
+  PoseScoreOptions score;
   std::uint64_t seed = 1;
 };
 
@@ -85,6 +103,13 @@ struct TileMatchSummary {
   int groups = 0;        // groups matched
   bool used = false;     // among the top tiles
   int inliers = 0;       // of its own PnP solve (used tiles)
+};
+
+// One candidate pose, refined and judged on all the used tiles' matches.
+struct PoseHypothesis {
+  PoseEstimate pose;  // inliers index Localization::matches_all
+  PoseScore score;
+  std::string source;  // "final solve", "tile N", "tile N heading K", "all matches heading K"
 };
 
 struct StageTimes {
@@ -100,6 +125,8 @@ struct Localization {
   std::vector<float> confidence;       // per entry of matches_all
   std::string verdict;                 // ok | uncertain | failed
   std::string verdict_reason;          // why it is not ok (empty when ok)
+  std::vector<PoseHypothesis> hypotheses;  // PoseChoice::score: every candidate, best score first
+  PoseScore score;                         // of the chosen pose (PoseChoice::score)
   StageTimes times;
 };
 

@@ -15,6 +15,7 @@
 // if it keeps a few fewer inliers than the round before.
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <vector>
 
@@ -35,6 +36,10 @@ struct PnpOptions {
   bool refine = true;          // Levenberg-Marquardt on the inliers
   PnpEstimator estimator = PnpEstimator::lo_ransac;
   std::uint64_t seed = 0;
+  // When set, a pose it rejects is never a hypothesis: minimal solutions are dropped before
+  // they are scored and a refinement that leaves the admissible set is undone (the camera prior
+  // of a roadside camera, camera_prior.hpp). lo_ransac only.
+  std::function<bool(const Pose&)> admissible = {};
 };
 
 // pixels[i] (u, v) in K's image matches points[i] in the world. Throws trafficloc::Error for

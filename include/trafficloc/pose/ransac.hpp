@@ -7,6 +7,8 @@
 //   void minimal_solve(const std::uint32_t* sample, std::vector<Model>& models) const;
 //   double score(const Model&, std::size_t& inlier_count) const;  // lower is better (MSAC)
 //   void local_optimise(Model&) const;  // e.g. non-minimal fit + refinement on the inliers
+// An optional observer sees every scored model (observer(model, score, inlier_count)): it can
+// keep more than the single best, e.g. the best model of each heading (pose_hypotheses.hpp).
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -111,8 +113,14 @@ inline int ransac_required_iterations(double inlier_ratio, int sample_size, doub
   return static_cast<int>(std::min<double>(max_iterations, std::ceil(std::max(n, 1.0))));
 }
 
-template <typename Estimator>
-RansacResult<typename Estimator::Model> ransac(const Estimator& estimator, const RansacOptions& options) {
+struct NoRansacObserver {
+  template <typename Model>
+  void operator()(const Model&, double, std::size_t) const {}
+};
+
+template <typename Estimator, typename Observer = NoRansacObserver>
+RansacResult<typename Estimator::Model> ransac(const Estimator& estimator, const RansacOptions& options,
+                                               Observer&& observer = {}) {
   using Model = typename Estimator::Model;
   constexpr int s = Estimator::kSampleSize;
   RansacResult<Model> best;
@@ -137,6 +145,7 @@ RansacResult<typename Estimator::Model> ransac(const Estimator& estimator, const
     for (Model& m : models) {
       std::size_t count = 0;
       const double score = estimator.score(m, count);
+      observer(m, score, count);
       if (score >= best.score) continue;
       if (count <= best.inliers) {  // better score, no more support: keep it unpolished
         best = {m, true, score, count, 0};
@@ -147,6 +156,7 @@ RansacResult<typename Estimator::Model> ransac(const Estimator& estimator, const
       estimator.local_optimise(polished);
       std::size_t polished_count = 0;
       const double polished_score = estimator.score(polished, polished_count);
+      observer(polished, polished_score, polished_count);
       if (polished_score < score) {
         best = {polished, true, polished_score, polished_count, 0};
       } else {
