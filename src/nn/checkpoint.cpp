@@ -1,6 +1,10 @@
 #include "trafficloc/nn/checkpoint.hpp"
 
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <unordered_map>
 #include <unordered_set>
@@ -35,12 +39,46 @@ std::vector<std::string> optimizer_names(const Module& model, const Adam& optimi
   return out;
 }
 
+// Frozen parameters (the pretrained backbone) are not saved: the model rebuilds them from their
+// own files. The state records how many there were and a hash of their values, so a resume with
+// other backbone files is refused instead of continuing from a different network.
+const char* const kFrozenKey = "frozen_parameters_omitted";
+
+bool is_frozen_parameter(const Module::Named& n) { return !n.tensor->requires_grad(); }
+
+nlohmann::json frozen_record(const Module& model) {
+  std::size_t tensors = 0, values = 0;
+  std::uint64_t hash = fnv1a64(nullptr, 0);
+  for (const Module::Named& n : model.named_parameters()) {
+    if (!is_frozen_parameter(n)) continue;
+    const std::vector<float> v = n.tensor->to_host();
+    hash = fnv1a64(n.name.data(), n.name.size(), hash);
+    hash = fnv1a64(v.data(), v.size() * sizeof(float), hash);
+    ++tensors;
+    values += v.size();
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  return {{"tensors", tensors}, {"values", values}, {"fnv1a64", hex}};
+}
+
 }  // namespace
 
 void save_checkpoint(const std::string& path, const Module& model, const Adam& optimizer,
                      const std::string& config_json, const std::string& state_json) {
   const std::string where = "checkpoint '" + path + "'";
-  ModelFileContents c{"checkpoint", config_json, snapshot(model), state_json};
+  nlohmann::json state = state_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(state_json);
+  TL_CHECK(state.is_object() && !state.contains(kFrozenKey),
+           where << ": the training state must be a JSON object without '" << kFrozenKey << "'");
+  state[kFrozenKey] = frozen_record(model);
+  std::vector<TensorRecord> weights;
+  const std::vector<Module::Named> params = model.named_parameters();
+  std::unordered_set<std::string> frozen;
+  for (const Module::Named& n : params)
+    if (is_frozen_parameter(n)) frozen.insert(n.name);
+  for (TensorRecord& r : snapshot(model))
+    if (!frozen.count(r.name)) weights.push_back(std::move(r));
+  ModelFileContents c{"checkpoint", config_json, std::move(weights), state.dump()};
   for (const TensorRecord& r : c.tensors)
     TL_CHECK(r.name.rfind(kReserved, 0) != 0,
              where << ": model tensor '" << r.name << "' uses the reserved prefix '" << kReserved << "'");
@@ -91,9 +129,23 @@ std::string load_checkpoint(const std::string& path, Module& model, Adam& optimi
            where << ": " << saved.size() << " optimizer tensors for " << names.size()
                  << " parameters (the optimizer does not match the one saved)");
 
+  // The frozen parameters the file left out are the model's own, if they are the same values.
+  nlohmann::json state = c.state_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(c.state_json);
+  if (state.is_object() && state.contains(kFrozenKey)) {
+    const nlohmann::json here = frozen_record(model);
+    TL_CHECK(state[kFrozenKey] == here, where << ": its frozen parameters (" << state[kFrozenKey].dump()
+                                              << ") differ from the model's (" << here.dump()
+                                              << "): resume with the backbone files it was trained with");
+    for (TensorRecord& r : snapshot(model)) {
+      const bool in_file =
+          std::any_of(weights.begin(), weights.end(), [&](const TensorRecord& w) { return w.name == r.name; });
+      if (!in_file) weights.push_back(std::move(r));
+    }
+    state.erase(kFrozenKey);
+  }
   load_weights(model, weights);
   optimizer.restore(m, v, static_cast<int64_t>(t));
-  return c.state_json;
+  return state.dump();
 }
 
 }  // namespace trafficloc::nn

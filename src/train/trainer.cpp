@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <unordered_set>
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/io/dataset.hpp"
@@ -165,7 +166,17 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     const nn::ModelFileContents init = nn::read_model_file(o.init);
     TL_CHECK(model::model_config_from_json(init.config_json).preset == o.model.preset,
              "train: --init " << o.init << " holds a model of another preset");
-    nn::load_weights(net, init.tensors);
+    // Frozen parameters (the pretrained backbone) stay the model's own, as a resume rebuilds
+    // them (checkpoints leave them out): an fp16 --init file would otherwise round them.
+    std::unordered_set<std::string> frozen;
+    for (const auto& n : net.named_parameters())
+      if (!n.tensor->requires_grad()) frozen.insert(n.name);
+    std::vector<nn::TensorRecord> records;
+    for (const nn::TensorRecord& r : init.tensors)
+      if (!frozen.count(r.name)) records.push_back(r);
+    for (nn::TensorRecord& r : nn::snapshot(net))
+      if (frozen.count(r.name)) records.push_back(std::move(r));
+    nn::load_weights(net, records);
   }
   nn::AdamOptions ao;
   ao.lr = o.lr;

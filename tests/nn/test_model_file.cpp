@@ -514,5 +514,29 @@ TEST_F(ModelFile, CheckpointsCheckKindAndOptimizer) {
   EXPECT_ERROR(load_checkpoint(path("ck.tlm"), wide, wide_adam), "model wants [8, 3]");
 }
 
+TEST_F(ModelFile, CheckpointsLeaveOutFrozenParametersAndCheckThemOnResume) {
+  cpu::CpuBackend be(1);
+  Net net(Scope::root(be, 1));
+  net.fc1.set_frozen(true);  // a pretrained part the model rebuilds from its own files
+  Adam adam(net.parameters(), AdamOptions{});
+  train(net, adam, 3);
+  save_checkpoint(path("ck.tlm"), net, adam, "", R"({"step": 3})");
+  const ModelFileContents c = read_model_file(path("ck.tlm"));
+  for (const TensorRecord& r : c.tensors) EXPECT_EQ(r.name.find("fc1."), std::string::npos) << r.name;
+  // The same frozen values (same seed): resumes to the same weights, the state unchanged.
+  Net same(Scope::root(be, 1));
+  same.fc1.set_frozen(true);
+  Adam same_adam(same.parameters(), AdamOptions{});
+  EXPECT_EQ(json::parse(load_checkpoint(path("ck.tlm"), same, same_adam)), json::parse(R"({"step": 3})"));
+  EXPECT_EQ(weight_bits(same), weight_bits(net));
+  // Other frozen values: refused, nothing loaded.
+  Net other(Scope::root(be, 2));
+  other.fc1.set_frozen(true);
+  Adam other_adam(other.parameters(), AdamOptions{});
+  const auto before = weight_bits(other);
+  EXPECT_ERROR(load_checkpoint(path("ck.tlm"), other, other_adam), "frozen parameters");
+  EXPECT_EQ(weight_bits(other), before);
+}
+
 }  // namespace
 }  // namespace trafficloc::nn
