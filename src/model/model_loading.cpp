@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/nn/checkpoint.hpp"
 #include "trafficloc/nn/model_file.hpp"
 
 namespace trafficloc::model {
@@ -28,7 +29,10 @@ std::unique_ptr<TrafficLocNet> load_model(Backend& backend, const std::string& p
   // The network the config describes may hold no more values than the file's tensors (a few
   // hundred bytes of JSON could otherwise ask for gigabytes); the exact names and shapes are
   // compared once it is built.
-  std::int64_t budget = file_values;
+  // A checkpoint leaves the frozen backbone out: the model rebuilds it (bounded all the same).
+  const std::int64_t omitted = file.kind == "checkpoint" ? nn::omitted_frozen_values(file.state_json) : 0;
+  TL_CHECK(omitted <= (std::int64_t{1} << 26), path << ": the checkpoint claims " << omitted << " omitted values");
+  std::int64_t budget = file_values + omitted;
   std::unique_ptr<TrafficLocNet> net;
   try {
     net = std::make_unique<TrafficLocNet>(nn::Scope::root(backend, 0, &budget), config);
@@ -37,6 +41,7 @@ std::unique_ptr<TrafficLocNet> load_model(Backend& backend, const std::string& p
                 std::to_string(file_values) + " values): " + e.what());
   }
   try {
+    if (file.kind == "checkpoint") records = nn::with_omitted_frozen(std::move(records), file.state_json, *net, path);
     nn::load_weights(*net, records);
   } catch (const Error& e) {
     throw Error(path + ": " + e.what());

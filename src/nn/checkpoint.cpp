@@ -64,6 +64,29 @@ nlohmann::json frozen_record(const Module& model) {
 
 }  // namespace
 
+std::vector<TensorRecord> with_omitted_frozen(std::vector<TensorRecord> weights, const std::string& state_json,
+                                              const Module& model, const std::string& where) {
+  const nlohmann::json state = state_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(state_json);
+  if (!state.is_object() || !state.contains(kFrozenKey)) return weights;
+  const nlohmann::json here = frozen_record(model);
+  TL_CHECK(state[kFrozenKey] == here, where << ": its frozen parameters (" << state[kFrozenKey].dump()
+                                            << ") differ from the model's (" << here.dump()
+                                            << "): use the backbone files it was trained with");
+  std::unordered_set<std::string> in_file;
+  for (const TensorRecord& w : weights) in_file.insert(w.name);
+  for (TensorRecord& r : snapshot(model))
+    if (!in_file.count(r.name)) weights.push_back(std::move(r));
+  return weights;
+}
+
+std::int64_t omitted_frozen_values(const std::string& state_json) {
+  const nlohmann::json state = nlohmann::json::parse(state_json.empty() ? "{}" : state_json, nullptr, false);
+  if (!state.is_object() || !state.contains(kFrozenKey)) return 0;
+  const nlohmann::json& v = state[kFrozenKey];
+  return v.is_object() && v.contains("values") && v["values"].is_number_unsigned() ? v["values"].get<std::int64_t>()
+                                                                                   : 0;
+}
+
 void save_checkpoint(const std::string& path, const Module& model, const Adam& optimizer,
                      const std::string& config_json, const std::string& state_json) {
   const std::string where = "checkpoint '" + path + "'";
@@ -129,20 +152,9 @@ std::string load_checkpoint(const std::string& path, Module& model, Adam& optimi
            where << ": " << saved.size() << " optimizer tensors for " << names.size()
                  << " parameters (the optimizer does not match the one saved)");
 
-  // The frozen parameters the file left out are the model's own, if they are the same values.
+  weights = with_omitted_frozen(std::move(weights), c.state_json, model, where);
   nlohmann::json state = c.state_json.empty() ? nlohmann::json::object() : nlohmann::json::parse(c.state_json);
-  if (state.is_object() && state.contains(kFrozenKey)) {
-    const nlohmann::json here = frozen_record(model);
-    TL_CHECK(state[kFrozenKey] == here, where << ": its frozen parameters (" << state[kFrozenKey].dump()
-                                              << ") differ from the model's (" << here.dump()
-                                              << "): resume with the backbone files it was trained with");
-    for (TensorRecord& r : snapshot(model)) {
-      const bool in_file =
-          std::any_of(weights.begin(), weights.end(), [&](const TensorRecord& w) { return w.name == r.name; });
-      if (!in_file) weights.push_back(std::move(r));
-    }
-    state.erase(kFrozenKey);
-  }
+  if (state.is_object()) state.erase(kFrozenKey);
   load_weights(model, weights);
   optimizer.restore(m, v, static_cast<int64_t>(t));
   return state.dump();
