@@ -127,7 +127,12 @@ EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
       const RecallThresholds recall;
       bool any_registered = false;
       for (const PoseHypothesis& h : loc.hypotheses) {
-        HypothesisResult hr{h.source, int(h.pose.inlier_count()), h.score,
+        const auto ground = prepared.ground.at(h.pose.centre.x(), h.pose.centre.y());
+        HypothesisResult hr{h.source,
+                            int(h.pose.inlier_count()),
+                            h.score,
+                            camera_attitude(h.pose.T_cam_world),
+                            ground ? h.pose.centre.z() - *ground : std::nan(""),
                             pose_errors(ir.T_cam_world, h.pose.T_cam_world)};
         hr.registered = hr.errors.rre_euler_deg <= recall.max_rre_deg && hr.errors.rte_m <= recall.max_rte_m;
         any_registered = any_registered || hr.registered;
@@ -212,14 +217,16 @@ void write_image_csv(const std::string& path, const std::vector<ImageResult>& im
 void write_hypotheses_csv(const std::string& path, const std::vector<ImageResult>& images) {
   std::ofstream f(path);
   TL_CHECK(f, "cannot write " << path);
-  f << "intersection,image,rank,source,inliers,score,similarity,frustum,groups_in_image,rre_euler_deg,rte_m,"
+  f << "intersection,image,rank,source,inliers,score,similarity,frustum,coverage,groups_in_image,roll_deg,pitch_deg,"
+       "height_m,rre_euler_deg,rte_m,"
        "registered\n";
   for (const ImageResult& r : images)
     for (std::size_t k = 0; k < r.hypotheses.size(); ++k) {
       const HypothesisResult& h = r.hypotheses[k];
       f << r.intersection << ',' << r.image << ',' << k << ',' << h.source << ',' << h.inliers << ',' << h.score.total
-        << ',' << h.score.similarity << ',' << h.score.frustum << ',' << h.score.groups_in_image << ','
-        << h.errors.rre_euler_deg << ',' << h.errors.rte_m << ',' << (h.registered ? 1 : 0) << '\n';
+        << ',' << h.score.similarity << ',' << h.score.frustum << ',' << h.score.coverage << ','
+        << h.score.groups_in_image << ',' << h.attitude.roll_deg << ',' << h.attitude.pitch_deg << ',' << h.height
+        << ',' << h.errors.rre_euler_deg << ',' << h.errors.rte_m << ',' << (h.registered ? 1 : 0) << '\n';
     }
   TL_CHECK(f.good(), "cannot write " << path);
 }

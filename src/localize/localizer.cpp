@@ -95,7 +95,7 @@ std::vector<PoseHypothesis> choose_hypotheses(const MultiTileEstimate& est, cons
     if (!e.ok()) continue;
     if (std::any_of(out.begin(), out.end(), [&](const PoseHypothesis& o) { return same_pose(o.pose, e); })) continue;
     e.ransac_iterations = est.overall.ransac_iterations;
-    const PoseScore s = score(e.T_cam_world);
+    const PoseScore s = score(e.T_cam_world, int(e.inlier_count()));
     out.push_back({std::move(e), s, source});
   }
   std::stable_sort(out.begin(), out.end(),
@@ -176,8 +176,8 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   NoGradGuard no_grad;
   const RgbImage net_image = crop_resize(image, win.x0, win.y0, win.w, win.h, c.image_width, c.image_height);
   // Network pixels back to the input image (resize_intrinsics' pixel-centre convention).
-  const double sx = double(win.w) / c.image_width, sy = double(win.h) / c.image_height;
-  auto to_input = [&](double u, double v) { return Eigen::Vector2d((u + 0.5) * sx - 0.5 + win.x0, (v + 0.5) * sy - 0.5 + win.y0); };
+  const NetworkCrop crop{double(win.x0), double(win.y0), double(win.w) / c.image_width, double(win.h) / c.image_height,
+                         c.image_width,  c.image_height};
 
   Localization out;
   auto t0 = std::chrono::steady_clock::now();
@@ -190,11 +190,11 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     TileMatches matches;
     std::vector<float> confidence;
     double score = 0;
-    std::optional<TileEvidence> evidence;  // kept for the tiles that may be used
+    std::optional<TileEvidence> evidence;     // kept for the tiles that may be used...
+    std::optional<model::TileOutput> output;  // ...with the network's outputs (guided matching)
   };
   std::vector<Candidate> cand(map.tiles.size());
   std::vector<std::size_t> with_evidence;
-  const int w = c.window, fw = c.fine_width(), fh = c.fine_height();
   for (std::size_t ti = 0; ti < map.tiles.size(); ++ti) {
     const model::TileOutput t = net.match_tile(enc, map.inputs[ti], false);
     const std::vector<float> logit = t.frustum_logits.to_host();
@@ -217,8 +217,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     for (int i = 0; i < k; ++i) {
       // Coarse cell -> network pixel -> fine cell; the window centred there.
       const double pu = (coarse[2 * i] + 0.5) * c.patch_stride - 0.5, pv = (coarse[2 * i + 1] + 0.5) * c.patch_stride - 0.5;
-      const double fu = (pu + 0.5) / c.fine_stride - 0.5, fv = (pv + 0.5) / c.fine_stride - 0.5;
-      tl[i] = {std::clamp(int(std::lround(fu)) - w / 2, 0, fw - w), std::clamp(int(std::lround(fv)) - w / 2, 0, fh - w)};
+      tl[i] = fine_window_at(c, pu, pv);
     }
     const std::vector<float> fine = soft_argmax(net.fine_logits(enc, t, rows, tl), 1.f).to_host();
     Candidate& cd = cand[ti];
@@ -227,7 +226,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
       const double fu = fine[2 * i] + tl[i].x(), fv = fine[2 * i + 1] + tl[i].y();
       const double pu = (fu + 0.5) * c.fine_stride - 0.5, pv = (fv + 0.5) * c.fine_stride - 0.5;
       const float p = float(sigmoid(logit[rows[i]]));
-      cd.matches.pixels.push_back(to_input(pu, pv));
+      cd.matches.pixels.push_back(crop.to_input(pu, pv));
       cd.matches.points.push_back(norm.to_world(map.inputs[ti].groups.centres[std::size_t(rows[i])]).cast<double>());
       cd.confidence.push_back(p * std::max(0.f, best[i]));
       if (p > o.frustum_threshold) cd.score += p * std::max(0.f, best[i]);
@@ -239,12 +238,14 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
           o.given_tiles && std::find(o.given_tiles->begin(), o.given_tiles->end(), int(ti)) != o.given_tiles->end();
       if (given || !o.given_tiles) {
         cd.evidence = tile_evidence(map.inputs[ti], norm, logit, sim, c.patches(), c.coarse_temperature);
+        if (o.guided.refine) cd.output = t;
         with_evidence.push_back(ti);
       }
       if (!o.given_tiles && int(with_evidence.size()) > o.top_tiles) {
         auto lowest = std::min_element(with_evidence.begin(), with_evidence.end(),
                                        [&](std::size_t a, std::size_t b) { return cand[a].score < cand[b].score; });
         cand[*lowest].evidence.reset();
+        cand[*lowest].output.reset();
         with_evidence.erase(lowest);
       }
     }
@@ -307,21 +308,48 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   if (o.choice == PoseChoice::score && est.overall.ok()) {
     t0 = std::chrono::steady_clock::now();
     std::vector<TileEvidence> evidence;
-    for (int r : used_tiles)
-      if (cand[r].evidence) evidence.push_back(std::move(*cand[r].evidence));
-    // The network image's intrinsics (input pixels -> network pixels, as to_input inverted).
+    std::vector<GuidedTile> guided_tiles;
+    for (int r : used_tiles) {
+      if (!cand[r].evidence) continue;
+      if (cand[r].output)
+        guided_tiles.push_back({&*cand[r].output, &map.inputs[std::size_t(r)], &map.normalisations[std::size_t(r)],
+                                cand[r].evidence->in_frustum});
+      evidence.push_back(std::move(*cand[r].evidence));
+    }
     const Intrinsics& Ku = est.overall.K;
-    const Intrinsics K_net{
-        Ku.fx / sx,    Ku.fy / sy,    (Ku.cx - win.x0 + 0.5) / sx - 0.5, (Ku.cy - win.y0 + 0.5) / sy - 0.5,
-        c.image_width, c.image_height};
+    const Intrinsics K_net = crop.to_network(Ku);
     const PatchGrid grid{c.patch_stride, c.grid_cols(), c.grid_rows()};
-    out.hypotheses = choose_hypotheses(est, used, used_tiles, out.matches_all, Ku, pnp, o.hypotheses,
-                                       [&](const Pose& T) { return score_pose(evidence, T, K_net, grid, o.score); });
+    out.hypotheses = choose_hypotheses(
+        est, used, used_tiles, out.matches_all, Ku, pnp, o.hypotheses,
+        [&](const Pose& T, int inliers) { return score_pose(evidence, T, K_net, grid, o.score, inliers); });
+    // Guided re-matching refines the chosen pose; kept when it explains more matches than the
+    // pose had inliers among the network's own.
+    std::optional<GuidedResult> refined;
+    if (o.guided.refine && !out.hypotheses.empty() && !guided_tiles.empty()) {
+      GuidedResult g =
+          guided_rematch(net, enc, guided_tiles, out.hypotheses.front().pose.T_cam_world, Ku, crop, pnp, o.guided);
+      if (g.pose.ok() && g.pose.inlier_count() > out.hypotheses.front().pose.inlier_count()) refined = std::move(g);
+    }
     out.times.pose_ms += ms_since(t0);
-    if (!out.hypotheses.empty()) {
+    if (refined) {
+      // The guided matches join the matches; the pose's inliers index the joined list.
+      const std::size_t base = out.matches_all.pixels.size();
+      const TileMatches& gm = refined->matches;
+      out.matches_all.pixels.insert(out.matches_all.pixels.end(), gm.pixels.begin(), gm.pixels.end());
+      out.matches_all.points.insert(out.matches_all.points.end(), gm.points.begin(), gm.points.end());
+      out.confidence.insert(out.confidence.end(), gm.quality.begin(), gm.quality.end());
+      out.inlier.resize(out.matches_all.pixels.size(), 0);
+      out.pose = refined->pose;
+      for (auto& i : out.pose.inliers) i += std::uint32_t(base);
+      for (auto i : out.pose.inliers) out.inlier[i] = 1;
+      out.score = score_pose(evidence, out.pose.T_cam_world, K_net, grid, o.score, int(out.pose.inlier_count()));
+      out.guided_rounds = refined->rounds;
+    } else if (!out.hypotheses.empty()) {
       out.pose = out.hypotheses.front().pose;
       out.score = out.hypotheses.front().score;
       for (auto i : out.pose.inliers) out.inlier[i] = 1;
+    } else {
+      for (const MatchRef& r : est.overall_inliers) out.inlier[offset[r.tile] + r.match] = 1;
     }
   } else if (est.overall.ok()) {
     for (const MatchRef& r : est.overall_inliers) out.inlier[offset[r.tile] + r.match] = 1;

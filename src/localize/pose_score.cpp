@@ -8,9 +8,11 @@
 namespace trafficloc::localize {
 
 PoseScore score_pose(const std::vector<TileEvidence>& tiles, const Pose& T, const Intrinsics& K, const PatchGrid& grid,
-                     const PoseScoreOptions& o) {
+                     const PoseScoreOptions& o, int inliers) {
   PoseScore s;
+  s.inliers = inliers;
   const int n = o.neighbourhood;
+  double mass_in = 0, mass_total = 0;
   for (const TileEvidence& t : tiles) {
     TL_CHECK(t.in_frustum.size() == t.centres.size() &&
                  t.patch_probability.size() == t.centres.size() * std::size_t(grid.count()),
@@ -26,8 +28,12 @@ PoseScore score_pose(const std::vector<TileEvidence>& tiles, const Pose& T, cons
       }
       // Clamped so that one confident group cannot outweigh all others.
       const double p = std::clamp(double(t.in_frustum[g]), 0.02, 0.98);
-      s.frustum += std::log(in_image ? p : 1 - p);
-      if (!in_image) continue;
+      mass_total += t.in_frustum[g];
+      if (!in_image) {
+        s.frustum += std::log(1 - p);
+        continue;
+      }
+      mass_in += t.in_frustum[g];
       ++s.groups_in_image;
       const float* row = &t.patch_probability[g * std::size_t(grid.count())];
       double mass = 0;
@@ -37,7 +43,8 @@ PoseScore score_pose(const std::vector<TileEvidence>& tiles, const Pose& T, cons
       s.similarity += mass;
     }
   }
-  s.total = s.similarity + o.frustum_weight * s.frustum;
+  s.coverage = mass_total > 0 ? mass_in / mass_total : 0;
+  s.total = s.similarity + o.frustum_weight * s.frustum + o.inlier_weight * inliers;
   return s;
 }
 

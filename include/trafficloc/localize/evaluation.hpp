@@ -36,6 +36,8 @@ struct HypothesisResult {
   std::string source;
   int inliers = 0;
   PoseScore score;
+  CameraAttitude attitude;
+  double height = 0;  // above the map's ground under the camera (NaN outside the map)
   PoseErrors errors;
   bool registered = false;  // within the recall thresholds
 };

@@ -18,6 +18,7 @@
 #include "trafficloc/geometry/point_cloud.hpp"
 #include "trafficloc/geometry/tiling.hpp"
 #include "trafficloc/io/image.hpp"
+#include "trafficloc/localize/guided_matching.hpp"
 #include "trafficloc/localize/pose_score.hpp"
 #include "trafficloc/model/trafficloc_net.hpp"
 #include "trafficloc/pose/camera_prior.hpp"
@@ -92,6 +93,8 @@ struct LocalizeOptions {
   PoseChoice choice = PoseChoice::score;
   HypothesisOptions hypotheses;  // per solve (each used tile, all matches together)
   PoseScoreOptions score;
+  // Guided re-matching of the chosen pose (PoseChoice::score): kept when it has more inliers.
+  GuidedOptions guided;
   std::uint64_t seed = 1;
 };
 
@@ -127,6 +130,7 @@ struct Localization {
   std::string verdict_reason;          // why it is not ok (empty when ok)
   std::vector<PoseHypothesis> hypotheses;  // PoseChoice::score: every candidate, best score first
   PoseScore score;                         // of the chosen pose (PoseChoice::score)
+  int guided_rounds = 0;                   // guided re-matching rounds that added inliers to it
   StageTimes times;
 };
 

@@ -19,7 +19,8 @@ struct TileEvidence {
 };
 
 struct PoseScoreOptions {
-  double frustum_weight = 0.1;  // weight of the in-frustum log-likelihood against the similarity term
+  double frustum_weight = 0.0;  // weight of the in-frustum term against the similarity term
+  double inlier_weight = 1.0;   // weight of the pose's inlier count among the network's matches
   int neighbourhood = 1;        // patches around the projected one whose probabilities count (1: 3x3)
   double min_depth = 0.5;       // m in front of the camera
 };
@@ -27,12 +28,18 @@ struct PoseScoreOptions {
 struct PoseScore {
   double total = 0;
   double similarity = 0;  // sum over the groups the pose puts in the image of the coarse probability there
-  double frustum = 0;     // log-likelihood of the in-frustum probabilities given the groups the pose puts in the image
+  // The groups the network finds in the frustum that the pose leaves out of the image: the sum
+  // of log(1 - p) over them (one-sided: a group the pose puts in the image may be hidden behind
+  // a facade, which the network's probability already counts).
+  double frustum = 0;
+  double coverage = 0;  // share of the in-frustum probability mass the pose puts in the image
   int groups_in_image = 0;
+  int inliers = 0;  // the pose's inliers among the network's matches (given by the caller)
 };
 
-// K_net: the intrinsics of the network's input image (the patch grid's image).
+// K_net: the intrinsics of the network's input image (the patch grid's image). total =
+// similarity + frustum_weight frustum + inlier_weight inliers.
 PoseScore score_pose(const std::vector<TileEvidence>& tiles, const Pose& T_cam_world, const Intrinsics& K_net,
-                     const PatchGrid& grid, const PoseScoreOptions& options = {});
+                     const PatchGrid& grid, const PoseScoreOptions& options = {}, int inliers = 0);
 
 }  // namespace trafficloc::localize
