@@ -124,6 +124,8 @@ EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
       ires.image = int(i);
       if (loc.ok) ires.errors = pose_errors(ir.T_cam_world, loc.pose.T_cam_world);
       ires.score = loc.score;
+      ires.score_margin = loc.score_margin;
+      ires.guided_rounds = loc.guided_rounds;
       const RecallThresholds recall;
       bool any_registered = false;
       for (const PoseHypothesis& h : loc.hypotheses) {
@@ -198,7 +200,9 @@ void write_image_csv(const std::string& path, const std::vector<ImageResult>& im
   std::ofstream f(path);
   TL_CHECK(f, "cannot write " << path);
   f << "intersection,image,ok,rre_euler_deg,rre_geodesic_deg,rte_m,centre_error_m,verdict,inliers,matches,tiles,focal,"
-       "focal_gt,image_encoder_ms,tiles_ms,pose_ms,total_ms,camera_height_m,camera_pitch_deg\n";
+       "focal_gt,image_encoder_ms,tiles_ms,pose_ms,total_ms,camera_height_m,camera_pitch_deg,score,similarity,score_"
+       "margin,"
+       "guided_rounds\n";
   for (const ImageResult& r : images) {
     f << r.intersection << ',' << r.image << ',' << (r.errors ? 1 : 0) << ',';
     if (r.errors)
@@ -209,7 +213,8 @@ void write_image_csv(const std::string& path, const std::vector<ImageResult>& im
     f << r.verdict << ',' << r.inliers << ',' << r.matches << ',';
     for (std::size_t i = 0; i < r.tiles.size(); ++i) f << (i ? " " : "") << r.tiles[i];
     f << ',' << r.focal << ',' << r.focal_gt << ',' << r.times.image_encoder_ms << ',' << r.times.tiles_ms << ','
-      << r.times.pose_ms << ',' << r.times.total_ms << ',' << r.camera_height_m << ',' << r.camera_pitch_deg << '\n';
+      << r.times.pose_ms << ',' << r.times.total_ms << ',' << r.camera_height_m << ',' << r.camera_pitch_deg << ','
+      << r.score.total << ',' << r.score.similarity << ',' << r.score_margin << ',' << r.guided_rounds << '\n';
   }
   TL_CHECK(f.good(), "cannot write " << path);
 }

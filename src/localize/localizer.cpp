@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "trafficloc/core/error.hpp"
@@ -44,12 +45,13 @@ TileEvidence tile_evidence(const model::TileInput& input, const TileNormalisatio
   return e;
 }
 
-// Rotation angle (deg) between two poses and the distance (m) between their centres.
-bool same_pose(const PoseEstimate& a, const PoseEstimate& b) {
+// Within `degrees` of rotation and `metres` between the centres.
+bool poses_within(const PoseEstimate& a, const PoseEstimate& b, double degrees, double metres) {
   const Eigen::Matrix3d d = a.T_cam_world.R * b.T_cam_world.R.transpose();
   const double angle = std::acos(std::clamp(0.5 * (d.trace() - 1), -1.0, 1.0)) * 180.0 / 3.14159265358979;
-  return angle < 1.0 && (a.centre - b.centre).norm() < 0.25;
+  return angle < degrees && (a.centre - b.centre).norm() < metres;
 }
+bool same_pose(const PoseEstimate& a, const PoseEstimate& b) { return poses_within(a, b, 1.0, 0.25); }
 
 // The groups of `rows` (similarity rows of `patches` values) that are their best patch's best group.
 std::vector<int32_t> mutual_nearest(const std::vector<float>& sim, int patches, const std::vector<int32_t>& rows) {
@@ -146,6 +148,28 @@ Verdict verdict_of(const PoseEstimate& pose, std::size_t matches, int image_widt
   return {"uncertain",
           std::to_string(pose.inlier_count()) + " inliers (" + std::to_string(int(std::lround(100 * share))) +
               " % of the matches), median reprojection error " + std::to_string(pose.reprojection.median) + " px"};
+}
+
+Verdict verdict_of_hypothesis(const PoseHypothesis& chosen, double margin, const PoseEstimate& pose, int image_width,
+                              const VerdictThresholds& t) {
+  if (!pose.ok()) return {"failed", pose.reason.empty() ? "no pose" : pose.reason};
+  auto fixed = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.1f", v);
+    return std::string(b);
+  };
+  const double reprojection = pose.reprojection.median / std::max(image_width, 1);
+  if (!(reprojection <= t.uncertain_median_reprojection))
+    return {"failed", "median reprojection error " + fixed(pose.reprojection.median) + " px"};
+  if (!(margin >= t.failed_score_margin))
+    return {"failed",
+            "another camera pose explains the network's evidence as well (score margin " + fixed(margin) + ")"};
+  const double per_group = chosen.score.similarity / std::max(1, chosen.score.groups_in_image);
+  if (margin >= t.ok_score_margin && per_group >= t.ok_similarity_per_group &&
+      int(chosen.pose.inlier_count()) >= t.ok_network_inliers && reprojection <= t.ok_median_reprojection)
+    return {"ok", ""};
+  return {"uncertain", "score margin " + fixed(margin) + ", coarse similarity " + fixed(per_group) + " per group, " +
+                           std::to_string(chosen.pose.inlier_count()) + " inliers among the network's matches"};
 }
 
 bool camera_inside_map(const Eigen::Vector3d& centre, const PreparedMap& map, double margin) {
@@ -322,6 +346,16 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     out.hypotheses = choose_hypotheses(
         est, used, used_tiles, out.matches_all, Ku, pnp, o.hypotheses,
         [&](const Pose& T, int inliers) { return score_pose(evidence, T, K_net, grid, o.score, inliers); });
+    // How far the best hypothesis leads the best one that is a different camera (another arm,
+    // another corner): small when the evidence cannot tell them apart.
+    if (!out.hypotheses.empty()) {
+      out.score_margin = out.hypotheses.front().score.total;
+      for (std::size_t k = 1; k < out.hypotheses.size(); ++k)
+        if (!poses_within(out.hypotheses[k].pose, out.hypotheses.front().pose, 10.0, 5.0)) {
+          out.score_margin = out.hypotheses.front().score.total - out.hypotheses[k].score.total;
+          break;
+        }
+    }
     // Guided re-matching refines the chosen pose; kept when it explains more matches than the
     // pose had inliers among the network's own.
     std::optional<GuidedResult> refined;
@@ -355,7 +389,9 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     for (const MatchRef& r : est.overall_inliers) out.inlier[offset[r.tile] + r.match] = 1;
   }
   out.ok = out.pose.ok();
-  Verdict v = verdict_of(out.pose, out.matches_all.pixels.size(), image.width, o.verdict);
+  Verdict v = o.choice == PoseChoice::score && !out.hypotheses.empty()
+                  ? verdict_of_hypothesis(out.hypotheses.front(), out.score_margin, out.pose, image.width, o.verdict)
+                  : verdict_of(out.pose, out.matches_all.pixels.size(), image.width, o.verdict);
   if (out.ok) {
     if (const std::string why = camera_prior_violation(o.prior, out.pose.T_cam_world, &map.ground); !why.empty())
       v = {"failed", "not a roadside camera: " + why};

@@ -53,6 +53,8 @@ struct ImageResult {
   double camera_height_m = 0, camera_pitch_deg = 0;  // of the ground-truth camera
   StageTimes times;
   PoseScore score;                           // of the chosen pose
+  double score_margin = 0;                   // Localization::score_margin
+  int guided_rounds = 0;
   std::vector<HypothesisResult> hypotheses;  // best score first; [0] is the chosen pose
 };
 

@@ -56,6 +56,12 @@ struct VerdictThresholds {
   int uncertain_inliers = 12;
   double ok_median_reprojection = 0.006;         // of the image width (3.1 px at 512)
   double uncertain_median_reprojection = 0.012;  // above: failed
+  // PoseChoice::score, where the hypotheses' evidence decides (guided re-matching's inliers
+  // gather near any pose and do not count). Chosen on val (docs/accuracy.md).
+  double ok_score_margin = 15;           // over the best other camera pose (Localization::score_margin)
+  double ok_similarity_per_group = 0.3;  // coarse probability per group the pose puts in the image
+  int ok_network_inliers = 8;            // inliers among the network's own matches
+  double failed_score_margin = 5;        // below: another pose explains the evidence as well
 };
 
 // How the final pose is chosen among the hypotheses.
@@ -131,6 +137,9 @@ struct Localization {
   std::vector<PoseHypothesis> hypotheses;  // PoseChoice::score: every candidate, best score first
   PoseScore score;                         // of the chosen pose (PoseChoice::score)
   int guided_rounds = 0;                   // guided re-matching rounds that added inliers to it
+  // The chosen hypothesis's score minus that of the best one more than 10 deg or 5 m from it
+  // (its own score when there is none).
+  double score_margin = 0;
   StageTimes times;
 };
 
@@ -156,5 +165,9 @@ struct Verdict {
 // median reprojection error (image_width: the pixels' image).
 Verdict verdict_of(const PoseEstimate& pose, std::size_t matches, int image_width,
                    const VerdictThresholds& thresholds = {});
+// PoseChoice::score: from the chosen hypothesis (before guided re-matching), its score margin
+// and the final pose's median reprojection error.
+Verdict verdict_of_hypothesis(const PoseHypothesis& chosen, double score_margin, const PoseEstimate& final_pose,
+                              int image_width, const VerdictThresholds& thresholds = {});
 
 }  // namespace trafficloc::localize

@@ -12,7 +12,7 @@ namespace trafficloc {
 
 struct CameraPrior {
   bool enabled = true;
-  double max_roll_deg = 10;  // about the optical axis, from upright
+  double max_roll_deg = 5;   // about the optical axis, from upright
   double min_pitch_deg = 0;  // optical axis below the horizon (positive: looking down)
   double max_pitch_deg = 75;
   double min_height = 2;  // metres above the map's ground under the camera
