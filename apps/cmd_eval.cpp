@@ -67,6 +67,7 @@ int run_eval(const Args& args) {
   // all: every split of the dataset but train (T1-T7, T1-T7_hard, T10 for generated ones).
   const std::vector<std::string> splits = localize::evaluation_splits_of(p.get("data"), p.get("split"));
 
+  const localize::LocalizeOptions lo = localize_options_from(p);  // its usage errors before the work
   const bool allow_missing = p.has("allow-missing");
   for (const std::string& split : splits)  // fail early
     localize::split_images(p.get("data"), split, every, 8, allow_missing);
@@ -96,7 +97,7 @@ int run_eval(const Args& args) {
     o.every = every;
     o.allow_missing = allow_missing;
     o.gt_tiles = p.get("tiles") == "gt";
-    o.localize = localize_options_from(p);
+    o.localize = lo;
     const double t0 = now_ms();
     if (!quiet)
       o.progress = [&](int done, int total) {
@@ -124,10 +125,18 @@ int run_eval(const Args& args) {
       md += "\n**Split " + r.summary.split + " is incomplete**: missing from the dataset: " + joined(r.missing) + "\n";
   const std::vector<localize::CameraGroup> cameras = localize::camera_groups(results);
   md += "\nBy camera height and pitch:\n\n" + localize::camera_groups_markdown(cameras);
-  const localize::LocalizeOptions lo = localize_options_from(p);
-  const std::string settings = format("top-tiles %d, frustum-threshold %g, min-groups %d, reprojection-threshold %g, sampling %s, final-solve %s",
-                                      lo.top_tiles, lo.frustum_threshold, lo.min_groups, lo.reprojection_threshold,
-                                      p.get("sampling").c_str(), p.get("final-solve").c_str());
+  std::string settings = format(
+      "top-tiles %d, frustum-threshold %g, min-groups %d, reprojection-threshold %g, sampling %s, final-solve %s",
+      lo.top_tiles, lo.frustum_threshold, lo.min_groups, lo.reprojection_threshold, p.get("sampling").c_str(),
+      p.get("final-solve").c_str());
+  settings += format(
+      ", pose-choice %s, hypotheses %d, inlier-weight %g, guided %s, camera prior %s", p.get("pose-choice").c_str(),
+      lo.hypotheses.max_hypotheses, lo.score.inlier_weight, lo.guided.refine ? "on" : "off",
+      lo.prior.enabled
+          ? format("roll <= %g, pitch %g to %g, height %g to %g m", lo.prior.max_roll_deg, lo.prior.min_pitch_deg,
+                   lo.prior.max_pitch_deg, lo.prior.min_height, lo.prior.max_height)
+                .c_str()
+          : "off");
   std::printf("model %s, focal %s, tiles %s, every %d\n%s\n\n%s", model_path.c_str(), focal.c_str(),
               p.get("tiles").c_str(), every, settings.c_str(), md.c_str());
   if (!out.empty()) {

@@ -42,6 +42,7 @@ int run_localize(const Args& args) {
                    localize_option_specs()));
   if (!p.parse(args)) return 0;
   if (p.get("map").empty() || p.get("image").empty()) throw UsageError("--map and --image are required");
+  const localize::LocalizeOptions lo = localize_options_from(p);  // its usage errors before any file is read
   if (p.has("intrinsics") && p.has("hfov")) throw UsageError("give --intrinsics or --hfov, not both");
   for (const char* out : {"json", "overlay"}) check_output_file(p.get(out), out, p.has("force"));
   if (!p.get("json").empty() && p.get("json") == p.get("overlay")) throw UsageError("--json and --overlay name the same file");
@@ -76,7 +77,6 @@ int run_localize(const Args& args) {
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);
   const localize::PreparedMap prepared = localize::prepare_map(net->config, map, mo);
-  const localize::LocalizeOptions lo = localize_options_from(p);
   const localize::Localization r = localize::localize(*net, image, K, prepared, lo);
 
   std::fputs(localize_summary(r, K.has_value()).c_str(), stdout);
