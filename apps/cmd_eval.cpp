@@ -130,8 +130,8 @@ int run_eval(const Args& args) {
       lo.top_tiles, lo.frustum_threshold, lo.min_groups, lo.reprojection_threshold, p.get("sampling").c_str(),
       p.get("final-solve").c_str());
   settings += format(
-      ", pose-choice %s, hypotheses %d, inlier-weight %g, guided %s, camera prior %s", p.get("pose-choice").c_str(),
-      lo.hypotheses.max_hypotheses, lo.score.inlier_weight, lo.guided.refine ? "on" : "off",
+      ", pose-choice %s, hypotheses %d, frustum-weight %g, guided %s, camera prior %s", p.get("pose-choice").c_str(),
+      lo.hypotheses.max_hypotheses, lo.score.frustum_weight, lo.guided.refine ? "on" : "off",
       lo.prior.enabled
           ? format("roll <= %g, pitch %g to %g, height %g to %g m", lo.prior.max_roll_deg, lo.prior.min_pitch_deg,
                    lo.prior.max_pitch_deg, lo.prior.min_height, lo.prior.max_height)

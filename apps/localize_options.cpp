@@ -35,8 +35,6 @@ std::vector<OptionSpec> localize_option_specs() {
                      std::to_string(d.hypotheses.max_hypotheses), 1, 64),
       number_option("frustum-weight", "weight of the in-frustum agreement in the pose score",
                     number_text(d.score.frustum_weight), 0, 100),
-      number_option("inlier-weight", "weight of the inlier count in the pose score", number_text(d.score.inlier_weight),
-                    0, 100),
       flag_option("no-guided", "do not refine the chosen pose by re-matching in windows at its projections"),
       flag_option("no-camera-prior", "accept any pose, not only an upright roadside camera's"),
       number_option("max-roll", "camera prior: largest roll from upright (deg)", number_text(d.prior.max_roll_deg), 0,
@@ -63,7 +61,6 @@ localize::LocalizeOptions localize_options_from(const ArgParser& p) {
   o.hypotheses.max_hypotheses = p.get_int("hypotheses");
   o.score.frustum_weight = p.get_double("frustum-weight");
   o.guided.refine = !p.has("no-guided");
-  o.score.inlier_weight = p.get_double("inlier-weight");
   o.prior.enabled = !p.has("no-camera-prior");
   o.prior.max_roll_deg = p.get_double("max-roll");
   o.prior.min_pitch_deg = p.get_double("min-pitch");

@@ -222,16 +222,18 @@ void write_image_csv(const std::string& path, const std::vector<ImageResult>& im
 void write_hypotheses_csv(const std::string& path, const std::vector<ImageResult>& images) {
   std::ofstream f(path);
   TL_CHECK(f, "cannot write " << path);
-  f << "intersection,image,rank,source,inliers,score,similarity,frustum,coverage,groups_in_image,roll_deg,pitch_deg,"
+  f << "intersection,image,rank,source,inliers,score,similarity,weighted_similarity,frustum,coverage,groups_in_image,"
+       "heading_deg,roll_deg,pitch_deg,"
        "height_m,rre_euler_deg,rte_m,"
        "registered\n";
   for (const ImageResult& r : images)
     for (std::size_t k = 0; k < r.hypotheses.size(); ++k) {
       const HypothesisResult& h = r.hypotheses[k];
       f << r.intersection << ',' << r.image << ',' << k << ',' << h.source << ',' << h.inliers << ',' << h.score.total
-        << ',' << h.score.similarity << ',' << h.score.frustum << ',' << h.score.coverage << ','
-        << h.score.groups_in_image << ',' << h.attitude.roll_deg << ',' << h.attitude.pitch_deg << ',' << h.height
-        << ',' << h.errors.rre_euler_deg << ',' << h.errors.rte_m << ',' << (h.registered ? 1 : 0) << '\n';
+        << ',' << h.score.similarity << ',' << h.score.weighted_similarity << ',' << h.score.frustum << ','
+        << h.score.coverage << ',' << h.score.groups_in_image << ',' << h.attitude.roll_deg << ','
+        << h.attitude.pitch_deg << ',' << h.height << ',' << h.errors.rre_euler_deg << ',' << h.errors.rte_m << ','
+        << (h.registered ? 1 : 0) << '\n';
     }
   TL_CHECK(f.good(), "cannot write " << path);
 }

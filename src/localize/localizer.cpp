@@ -158,17 +158,22 @@ Verdict verdict_of_hypothesis(const PoseHypothesis& chosen, double margin, const
     std::snprintf(b, sizeof b, "%.1f", v);
     return std::string(b);
   };
+  auto fixed2 = [](double v) {
+    char b[32];
+    std::snprintf(b, sizeof b, "%.2f", v);
+    return std::string(b);
+  };
   const double reprojection = pose.reprojection.median / std::max(image_width, 1);
   if (!(reprojection <= t.uncertain_median_reprojection))
     return {"failed", "median reprojection error " + fixed(pose.reprojection.median) + " px"};
   if (!(margin >= t.failed_score_margin))
     return {"failed",
-            "another camera pose explains the network's evidence as well (score margin " + fixed(margin) + ")"};
+            "another camera pose explains the network's evidence as well (score margin " + fixed2(margin) + ")"};
   const double per_group = chosen.score.similarity / std::max(1, chosen.score.groups_in_image);
   if (margin >= t.ok_score_margin && per_group >= t.ok_similarity_per_group &&
       int(chosen.pose.inlier_count()) >= t.ok_network_inliers && reprojection <= t.ok_median_reprojection)
     return {"ok", ""};
-  return {"uncertain", "score margin " + fixed(margin) + ", coarse similarity " + fixed(per_group) + " per group, " +
+  return {"uncertain", "score margin " + fixed2(margin) + ", coarse similarity " + fixed2(per_group) + " per group, " +
                            std::to_string(chosen.pose.inlier_count()) + " inliers among the network's matches"};
 }
 

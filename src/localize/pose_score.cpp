@@ -41,10 +41,11 @@ PoseScore score_pose(const std::vector<TileEvidence>& tiles, const Pose& T, cons
         for (int c = std::max(0, patch.x() - n); c <= std::min(grid.cols - 1, patch.x() + n); ++c)
           mass += row[grid.index(c, r)];
       s.similarity += mass;
+      s.weighted_similarity += t.in_frustum[g] * mass;
     }
   }
   s.coverage = mass_total > 0 ? mass_in / mass_total : 0;
-  s.total = s.similarity + o.frustum_weight * s.frustum + o.inlier_weight * inliers;
+  s.total = s.similarity / std::max(1, s.groups_in_image) * inliers + o.frustum_weight * s.frustum;
   return s;
 }
 

@@ -66,14 +66,15 @@ TEST(PoseScore, TheTrueCameraScoresEveryGroupOnItsPatch) {
   ASSERT_GT(s.in_image, 40);
   PoseScoreOptions o;
   o.frustum_weight = 0.5;
-  const PoseScore at_truth = score_pose({s.tile}, truth, s.K, s.grid, o);
+  const PoseScore at_truth = score_pose({s.tile}, truth, s.K, s.grid, o, 10);
   EXPECT_EQ(at_truth.groups_in_image, s.in_image);
   EXPECT_NEAR(at_truth.similarity, s.in_image, 1e-4);  // each group's whole mass in its 3x3
   EXPECT_NEAR(at_truth.frustum, (400 - s.in_image) * std::log(0.9), 1e-3);  // only groups it leaves out
   EXPECT_NEAR(at_truth.coverage, 0.9 * s.in_image / (0.9 * s.in_image + 0.1 * (400 - s.in_image)), 1e-5);
-  EXPECT_NEAR(at_truth.total, at_truth.similarity + 0.5 * at_truth.frustum, 1e-9);
+  EXPECT_EQ(at_truth.inliers, 10);
+  EXPECT_NEAR(at_truth.total, at_truth.similarity / at_truth.groups_in_image * 10 + 0.5 * at_truth.frustum, 1e-9);
   for (double other : {120.0, 210.0, -60.0}) {
-    const PoseScore wrong = score_pose({s.tile}, looking_along(other), s.K, s.grid, o);
+    const PoseScore wrong = score_pose({s.tile}, looking_along(other), s.K, s.grid, o, 10);
     EXPECT_LT(wrong.similarity, 0.2 * at_truth.similarity) << other;
     EXPECT_LT(wrong.frustum, at_truth.frustum - 10) << other;
     EXPECT_LT(wrong.coverage, 0.5 * at_truth.coverage) << other;

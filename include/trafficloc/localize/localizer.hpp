@@ -58,10 +58,10 @@ struct VerdictThresholds {
   double uncertain_median_reprojection = 0.012;  // above: failed
   // PoseChoice::score, where the hypotheses' evidence decides (guided re-matching's inliers
   // gather near any pose and do not count). Chosen on val (docs/accuracy.md).
-  double ok_score_margin = 15;           // over the best other camera pose (Localization::score_margin)
-  double ok_similarity_per_group = 0.3;  // coarse probability per group the pose puts in the image
+  double ok_score_margin = 1.5;          // over the best other camera pose (Localization::score_margin)
+  double ok_similarity_per_group = 0.2;  // coarse probability per group the pose puts in the image
   int ok_network_inliers = 8;            // inliers among the network's own matches
-  double failed_score_margin = 5;        // below: another pose explains the evidence as well
+  double failed_score_margin = 0.5;      // below: another pose explains the evidence as well
 };
 
 // How the final pose is chosen among the hypotheses.

@@ -20,7 +20,6 @@ struct TileEvidence {
 
 struct PoseScoreOptions {
   double frustum_weight = 0.0;  // weight of the in-frustum term against the similarity term
-  double inlier_weight = 1.0;   // weight of the pose's inlier count among the network's matches
   int neighbourhood = 1;        // patches around the projected one whose probabilities count (1: 3x3)
   double min_depth = 0.5;       // m in front of the camera
 };
@@ -28,6 +27,7 @@ struct PoseScoreOptions {
 struct PoseScore {
   double total = 0;
   double similarity = 0;  // sum over the groups the pose puts in the image of the coarse probability there
+  double weighted_similarity = 0;  // the same, each group weighted by its in-frustum probability
   // The groups the network finds in the frustum that the pose leaves out of the image: the sum
   // of log(1 - p) over them (one-sided: a group the pose puts in the image may be hidden behind
   // a facade, which the network's probability already counts).
@@ -37,8 +37,10 @@ struct PoseScore {
   int inliers = 0;  // the pose's inliers among the network's matches (given by the caller)
 };
 
-// K_net: the intrinsics of the network's input image (the patch grid's image). total =
-// similarity + frustum_weight frustum + inlier_weight inliers.
+// K_net: the intrinsics of the network's input image (the patch grid's image). total = the
+// mean coarse probability per group in the image times the inliers (+ frustum_weight frustum):
+// inliers counted as far as the dense evidence agrees with the pose. On val it chose better than
+// the inliers, the similarity or their sum (docs/accuracy.md).
 PoseScore score_pose(const std::vector<TileEvidence>& tiles, const Pose& T_cam_world, const Intrinsics& K_net,
                      const PatchGrid& grid, const PoseScoreOptions& options = {}, int inliers = 0);
 
