@@ -345,12 +345,39 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
                                 cand[r].evidence->in_frustum});
       evidence.push_back(std::move(*cand[r].evidence));
     }
-    const Intrinsics& Ku = est.overall.K;
-    const Intrinsics K_net = crop.to_network(Ku);
+    // The intrinsics the hypotheses are solved with: the given ones, or with the focal
+    // estimated the estimated one and the next best focal candidates of the search, so that
+    // the score chooses the focal too.
+    std::vector<Intrinsics> Ks{est.overall.K};
+    if (!K) {
+      std::vector<FocalCandidate> by_support = est.focal_candidates;
+      std::stable_sort(by_support.begin(), by_support.end(),
+                       [](const FocalCandidate& a, const FocalCandidate& b) { return a.inliers > b.inliers; });
+      for (const FocalCandidate& fc : by_support) {
+        if (int(Ks.size()) > o.focal_hypotheses) break;
+        const bool distinct = std::all_of(Ks.begin(), Ks.end(),
+                                          [&](const Intrinsics& k) { return std::abs(fc.focal - k.fx) > 0.05 * k.fx; });
+        if (!distinct) continue;
+        Intrinsics k = est.overall.K;
+        k.fx = k.fy = fc.focal;
+        Ks.push_back(k);
+      }
+    }
     const PatchGrid grid{c.patch_stride, c.grid_cols(), c.grid_rows()};
-    out.hypotheses = choose_hypotheses(
-        est, used, used_tiles, out.matches_all, Ku, pnp, o.hypotheses,
-        [&](const Pose& T, int inliers) { return score_pose(evidence, T, K_net, grid, o.score, inliers); });
+    auto score_with = [&](const Intrinsics& Kc) {
+      return [&, K_net = crop.to_network(Kc)](const Pose& T, int inliers) {
+        return score_pose(evidence, T, K_net, grid, o.score, inliers);
+      };
+    };
+    for (const Intrinsics& Kc : Ks) {
+      std::vector<PoseHypothesis> h =
+          choose_hypotheses(est, used, used_tiles, out.matches_all, Kc, pnp, o.hypotheses, score_with(Kc));
+      out.hypotheses.insert(out.hypotheses.end(), std::make_move_iterator(h.begin()), std::make_move_iterator(h.end()));
+    }
+    std::stable_sort(out.hypotheses.begin(), out.hypotheses.end(),
+                     [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.score.total > b.score.total; });
+    const Intrinsics Ku = out.hypotheses.empty() ? est.overall.K : out.hypotheses.front().pose.K;
+    const Intrinsics K_net = crop.to_network(Ku);
     // How far the best hypothesis leads the best one that is a different camera (another arm,
     // another corner): small when the evidence cannot tell them apart.
     if (!out.hypotheses.empty()) {

@@ -107,9 +107,11 @@ MultiTileEstimate estimate_pose_multi_tile_unknown_focal(const std::vector<TileM
   if (!focal.pose.ok()) {
     MultiTileEstimate out;
     out.overall = focal.pose;
+    out.focal_candidates = focal.candidates;
     return out;
   }
   MultiTileEstimate out = estimate_pose_multi_tile(tiles, focal.pose.K, options.pnp, final_solve);
+  out.focal_candidates = focal.candidates;
   PoseEstimate& overall = out.overall;
   if (overall.ok() && overall.inliers.size() >= 6) {
     std::vector<Eigen::Vector2d> pixels;

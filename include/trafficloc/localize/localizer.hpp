@@ -98,6 +98,9 @@ struct LocalizeOptions {
   CameraPrior prior;  // enabled by default; prior.enabled = false switches it off
   PoseChoice choice = PoseChoice::score;
   HypothesisOptions hypotheses;  // per solve (each used tile, all matches together)
+  // Focal estimated: hypotheses are also solved with this many of the next best focal
+  // candidates of the search (at least 5 % apart), and the score chooses among all of them.
+  int focal_hypotheses = 2;
   PoseScoreOptions score;
   // Guided re-matching of the chosen pose (PoseChoice::score): kept when it has more inliers.
   GuidedOptions guided;

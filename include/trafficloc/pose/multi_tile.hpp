@@ -36,6 +36,7 @@ struct MultiTileEstimate {
   PoseEstimate overall;                   // inliers index `overall_matches`
   std::vector<MatchRef> overall_matches;  // the matches of the final solve
   std::vector<MatchRef> overall_inliers;  // overall.inliers mapped back to (tile, match)
+  std::vector<FocalCandidate> focal_candidates;  // unknown focal: the search's candidates
 };
 
 // When no tile yields a pose, the final solve runs on every match of every tile.
