@@ -46,6 +46,7 @@ int run_eval_matches(const Args& args) {
   lo.frustum_threshold = float(p.get_double("frustum-threshold"));
   lo.min_groups = p.get_int("min-groups");
   lo.mutual_check = !p.has("no-mutual");
+  lo.guided.refine = false;  // the network's own matches: guided re-matching adds some near the chosen pose
   std::vector<std::string> missing;
   const auto work =
       localize::split_images(p.get("data"), p.get("split"), p.get_int("every"), 8, p.has("allow-missing"), &missing);
