@@ -188,6 +188,21 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   const std::string config_json = model::to_json(o.model), train_json = options_json(o);
   if (resuming) {
     const json st = json::parse(nn::load_checkpoint(ckpt.string(), net, adam));
+    // A resume continues the run it was started as: a setting that changes what is trained is
+    // an error (the data folder, --init and the number of epochs may change).
+    if (st.contains("training")) {
+      const json now = json::parse(train_json);
+      std::string differs;
+      for (const auto& [key, value] : st["training"].items()) {
+        if (key == "data" || key == "init" || key == "epochs") continue;
+        if (!now.contains(key) || now[key] != value)
+          differs += (differs.empty() ? "" : ", ") + key + " " + value.dump() + " (now " +
+                     (now.contains(key) ? now[key].dump() : std::string("absent")) + ")";
+      }
+      TL_CHECK(differs.empty(), "train --resume: the run in " << o.out
+                                                              << " was started with other settings: " << differs
+                                                              << "; resume it with the settings it was started with");
+    }
     epoch = st.at("epoch").get<int>();
     step = st.at("step").get<std::int64_t>();
     index_in_epoch = st.at("index_in_epoch").get<std::int64_t>();

@@ -54,6 +54,28 @@ TrainOptions tiny_run(const fs::path& out) {
   return o;
 }
 
+TEST(TrainerResume, OtherSettingsThanTheRunsAreRefused) {
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_resume_settings_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  cpu::CpuBackend be(1);
+  TrainOptions o = tiny_run(root);
+  o.max_steps = 2;
+  EXPECT_FALSE(train(o, be).finished);
+  o.resume = true;
+  o.lr *= 2;
+  try {
+    train(o, be);
+    ADD_FAILURE() << "a resume with another learning rate was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("lr"), std::string::npos) << e.what();
+  }
+  o.lr /= 2;
+  o.epochs = 3;  // more epochs: the run goes on longer, allowed
+  o.max_steps = 1;
+  EXPECT_NO_THROW(train(o, be));
+  fs::remove_all(root);
+}
+
 TEST(TrainerResume, KilledAndResumedRunEqualsAStraightRunAndLogsEachStepOnce) {
   const fs::path root = fs::temp_directory_path() / ("trafficloc_resume_" + std::to_string(::getpid()));
   fs::remove_all(root);
