@@ -37,6 +37,8 @@ std::vector<OptionSpec> localize_option_specs() {
                     number_text(d.score.frustum_weight), 0, 100),
       integer_option("focal-hypotheses", "focal estimated: also solve with this many next best focal candidates",
                      std::to_string(d.focal_hypotheses), 0, 16),
+      integer_option("patches-per-group", "fine matches per group from its best coarse patches",
+                     std::to_string(d.patches_per_group), 1, 8),
       flag_option("no-guided", "do not refine the chosen pose by re-matching in windows at its projections"),
       flag_option("no-camera-prior", "accept any pose, not only an upright roadside camera's"),
       number_option("max-roll", "camera prior: largest roll from upright (deg)", number_text(d.prior.max_roll_deg), 0,
@@ -64,6 +66,7 @@ localize::LocalizeOptions localize_options_from(const ArgParser& p) {
   o.score.frustum_weight = p.get_double("frustum-weight");
   o.guided.refine = !p.has("no-guided");
   o.focal_hypotheses = p.get_int("focal-hypotheses");
+  o.patches_per_group = p.get_int("patches-per-group");
   o.prior.enabled = !p.has("no-camera-prior");
   o.prior.max_roll_deg = p.get_double("max-roll");
   o.prior.min_pitch_deg = p.get_double("min-pitch");

@@ -260,6 +260,42 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
       cd.confidence.push_back(p * std::max(0.f, best[i]));
       if (p > o.frustum_threshold) cd.score += p * std::max(0.f, best[i]);
     }
+    if (o.patches_per_group > 1) {
+      // The next best patches of each group, at least 3 patches from the ones taken: more right
+      // matches for the hypotheses, at a lower inlier ratio (they do not count in the ranking).
+      std::vector<int32_t> rows2;
+      std::vector<Eigen::Vector2i> tl2;
+      std::vector<float> conf2;
+      const int gc = c.grid_cols(), P = c.patches();
+      for (int i = 0; i < k; ++i) {
+        std::vector<float> row(sim.begin() + std::ptrdiff_t(rows[i]) * P,
+                               sim.begin() + std::ptrdiff_t(rows[i] + 1) * P);
+        std::vector<Eigen::Vector2i> taken{{int(std::lround(coarse[2 * i])), int(std::lround(coarse[2 * i + 1]))}};
+        for (int extra = 1; extra < o.patches_per_group; ++extra) {
+          for (int q = 0; q < P; ++q)
+            for (const Eigen::Vector2i& near : taken)
+              if (std::abs(q % gc - near.x()) <= 2 && std::abs(q / gc - near.y()) <= 2) row[std::size_t(q)] = -2.f;
+          const int q = int(std::max_element(row.begin(), row.end()) - row.begin());
+          if (row[std::size_t(q)] <= -2.f) break;
+          taken.push_back({q % gc, q / gc});
+          const double pu = (q % gc + 0.5) * c.patch_stride - 0.5, pv = (q / gc + 0.5) * c.patch_stride - 0.5;
+          rows2.push_back(rows[i]);
+          tl2.push_back(fine_window_at(c, pu, pv));
+          conf2.push_back(float(sigmoid(logit[rows[i]])) * std::max(0.f, row[std::size_t(q)]));
+        }
+      }
+      if (!rows2.empty()) {
+        const std::vector<float> fine2 = soft_argmax(net.fine_logits(enc, t, rows2, tl2), 1.f).to_host();
+        for (std::size_t i = 0; i < rows2.size(); ++i) {
+          const double fu = fine2[2 * i] + tl2[i].x(), fv = fine2[2 * i + 1] + tl2[i].y();
+          cd.matches.pixels.push_back(
+              crop.to_input((fu + 0.5) * c.fine_stride - 0.5, (fv + 0.5) * c.fine_stride - 0.5));
+          cd.matches.points.push_back(
+              norm.to_world(map.inputs[ti].groups.centres[std::size_t(rows2[i])]).cast<double>());
+          cd.confidence.push_back(conf2[i]);
+        }
+      }
+    }
     if (o.choice == PoseChoice::score) {
       // Evidence only for the tiles ranked high enough so far (or given): bounded memory on a
       // large map.

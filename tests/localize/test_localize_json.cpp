@@ -124,11 +124,28 @@ TEST(localize, JsonOfARealLocalization) {
                                   map);  // the focal estimated
   const nlohmann::json j = cli::localize_json(r, false, f.trained_model);
   ASSERT_TRUE(r.ok) << r.pose.reason;
-  const std::set<std::string> keys = {"T_cam_world", "position",   "yaw_pitch_roll_deg", "focal",
-                                      "focal_given", "intrinsics", "reprojection_px",    "inliers",
-                                      "matches",     "tiles",      "times_ms",           "verdict",
-                                      "ok",          "model"};
+  const std::set<std::string> keys = {"T_cam_world",
+                                      "position",
+                                      "yaw_pitch_roll_deg",
+                                      "focal",
+                                      "focal_given",
+                                      "intrinsics",
+                                      "reprojection_px",
+                                      "inliers",
+                                      "matches",
+                                      "tiles",
+                                      "times_ms",
+                                      "verdict",
+                                      "ok",
+                                      "model",
+                                      "score",
+                                      "hypotheses"};
   for (const std::string& k : keys) EXPECT_TRUE(j.contains(k)) << k;
+  // The score and the hypotheses it chose among: the chosen one first, with its score.
+  ASSERT_FALSE(j["hypotheses"].empty());
+  EXPECT_EQ(j["hypotheses"].size(), r.hypotheses.size());
+  EXPECT_DOUBLE_EQ(j["hypotheses"][0]["score"].get<double>(), r.hypotheses.front().score.total);
+  EXPECT_GT(j["score"]["groups_in_image"].get<int>(), 0);
   const std::set<std::string> verdicts = {"ok", "uncertain", "failed"};
   EXPECT_TRUE(verdicts.count(j["verdict"].get<std::string>()));
   // The position is the centre of T_cam_world; the estimated focal is the one

@@ -101,6 +101,9 @@ struct LocalizeOptions {
   // Focal estimated: hypotheses are also solved with this many of the next best focal
   // candidates of the search (at least 5 % apart), and the score chooses among all of them.
   int focal_hypotheses = 2;
+  // Fine matches per group from its best coarse patches (1: the best only). More right matches
+  // reach the hypotheses, at a lower inlier ratio.
+  int patches_per_group = 1;
   PoseScoreOptions score;
   // Guided re-matching of the chosen pose (PoseChoice::score): kept when it has more inliers.
   GuidedOptions guided;
