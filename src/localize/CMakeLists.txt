@@ -1,5 +1,5 @@
 # The localization pipeline: tiles -> network -> matches -> multi-tile PnP -> verdict.
 trafficloc_add_module(localize
-  SOURCES localizer.cpp pose_score.cpp guided_matching.cpp overlay.cpp evaluation.cpp
+  SOURCES localizer.cpp hypotheses.cpp pose_score.cpp guided_matching.cpp overlay.cpp evaluation.cpp
   PUBLIC_LIBS trafficloc::model trafficloc::train trafficloc::pose trafficloc::io
   PRIVATE_LIBS opencv_core opencv_imgproc)

@@ -45,14 +45,6 @@ TileEvidence tile_evidence(const model::TileInput& input, const TileNormalisatio
   return e;
 }
 
-// Within `degrees` of rotation and `metres` between the centres.
-bool poses_within(const PoseEstimate& a, const PoseEstimate& b, double degrees, double metres) {
-  const Eigen::Matrix3d d = a.T_cam_world.R * b.T_cam_world.R.transpose();
-  const double angle = std::acos(std::clamp(0.5 * (d.trace() - 1), -1.0, 1.0)) * 180.0 / 3.14159265358979;
-  return angle < degrees && (a.centre - b.centre).norm() < metres;
-}
-bool same_pose(const PoseEstimate& a, const PoseEstimate& b) { return poses_within(a, b, 1.0, 0.25); }
-
 // The groups of `rows` (similarity rows of `patches` values) that are their best patch's best group.
 std::vector<int32_t> mutual_nearest(const std::vector<float>& sim, int patches, const std::vector<int32_t>& rows) {
   std::vector<int> best_patch(rows.size());
@@ -68,41 +60,6 @@ std::vector<int32_t> mutual_nearest(const std::vector<float>& sim, int patches, 
   for (std::size_t i = 0; i < rows.size(); ++i)
     if (patch_owner[std::size_t(best_patch[i])] == int(i)) kept.push_back(rows[i]);
   return kept;
-}
-
-// The candidates: the multi-tile solve's pose, the best poses of distinct headings of every used
-// tile and of all matches together; each refined on all matches (duplicates dropped) and scored,
-// best score first.
-template <typename ScoreFn>
-std::vector<PoseHypothesis> choose_hypotheses(const MultiTileEstimate& est, const std::vector<TileMatches>& used,
-                                              const std::vector<int>& used_tiles, const TileMatches& all,
-                                              const Intrinsics& K, const PnpOptions& pnp, const HypothesisOptions& h,
-                                              ScoreFn&& score) {
-  std::vector<std::pair<Pose, std::string>> starts{{est.overall.T_cam_world, "final solve"}};
-  auto add = [&](const std::vector<Eigen::Vector2d>& pixels, const std::vector<Eigen::Vector3d>& points,
-                 std::uint64_t seed, const std::string& name) {
-    PnpOptions po = pnp;
-    po.seed = seed;
-    const std::vector<PoseEstimate> found = estimate_pose_hypotheses(pixels, points, K, po, h);
-    for (std::size_t k = 0; k < found.size(); ++k)
-      starts.push_back({found[k].T_cam_world, k ? name + " heading " + std::to_string(k) : name});
-  };
-  for (std::size_t i = 0; i < used.size(); ++i)
-    add(used[i].pixels, used[i].points, pnp.seed + i, "tile " + std::to_string(used_tiles[i]));
-  if (used.size() > 1) add(all.pixels, all.points, pnp.seed + used.size() + 1, "all matches");
-
-  std::vector<PoseHypothesis> out;
-  for (const auto& [T, source] : starts) {
-    PoseEstimate e = pose_on_matches(T, all.pixels, all.points, K, pnp);
-    if (!e.ok()) continue;
-    if (std::any_of(out.begin(), out.end(), [&](const PoseHypothesis& o) { return same_pose(o.pose, e); })) continue;
-    e.ransac_iterations = est.overall.ransac_iterations;
-    const PoseScore s = score(e.T_cam_world, int(e.inlier_count()));
-    out.push_back({std::move(e), s, source});
-  }
-  std::stable_sort(out.begin(), out.end(),
-                   [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.score.total > b.score.total; });
-  return out;
 }
 
 }  // namespace
@@ -407,23 +364,14 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     };
     for (const Intrinsics& Kc : Ks) {
       std::vector<PoseHypothesis> h =
-          choose_hypotheses(est, used, used_tiles, out.matches_all, Kc, pnp, o.hypotheses, score_with(Kc));
+          pose_hypotheses(est, used, used_tiles, out.matches_all, Kc, pnp, o.hypotheses, score_with(Kc));
       out.hypotheses.insert(out.hypotheses.end(), std::make_move_iterator(h.begin()), std::make_move_iterator(h.end()));
     }
     std::stable_sort(out.hypotheses.begin(), out.hypotheses.end(),
                      [](const PoseHypothesis& a, const PoseHypothesis& b) { return a.score.total > b.score.total; });
     const Intrinsics Ku = out.hypotheses.empty() ? est.overall.K : out.hypotheses.front().pose.K;
     const Intrinsics K_net = crop.to_network(Ku);
-    // How far the best hypothesis leads the best one that is a different camera (another arm,
-    // another corner): small when the evidence cannot tell them apart.
-    if (!out.hypotheses.empty()) {
-      out.score_margin = out.hypotheses.front().score.total;
-      for (std::size_t k = 1; k < out.hypotheses.size(); ++k)
-        if (!poses_within(out.hypotheses[k].pose, out.hypotheses.front().pose, 10.0, 5.0)) {
-          out.score_margin = out.hypotheses.front().score.total - out.hypotheses[k].score.total;
-          break;
-        }
-    }
+    out.score_margin = score_margin(out.hypotheses);
     // Guided re-matching refines the chosen pose; kept when it explains more matches than the
     // pose had inliers among the network's own.
     std::optional<GuidedResult> refined;

@@ -19,6 +19,7 @@
 #include "trafficloc/geometry/tiling.hpp"
 #include "trafficloc/io/image.hpp"
 #include "trafficloc/localize/guided_matching.hpp"
+#include "trafficloc/localize/hypotheses.hpp"
 #include "trafficloc/localize/pose_score.hpp"
 #include "trafficloc/model/trafficloc_net.hpp"
 #include "trafficloc/pose/camera_prior.hpp"
@@ -118,13 +119,6 @@ struct TileMatchSummary {
   int groups = 0;        // groups matched
   bool used = false;     // among the top tiles
   int inliers = 0;       // of its own PnP solve (used tiles)
-};
-
-// One candidate pose, refined and judged on all the used tiles' matches.
-struct PoseHypothesis {
-  PoseEstimate pose;  // inliers index Localization::matches_all
-  PoseScore score;
-  std::string source;  // "final solve", "tile N", "tile N heading K", "all matches heading K"
 };
 
 struct StageTimes {
