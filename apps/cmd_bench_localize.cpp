@@ -188,7 +188,7 @@ BackendFigures run_backend(const std::string& name, const ArgParser& p, const st
   // batch.
   NoGradGuard ng;
   const localize::PreparedMap map = localize::prepare_map(net->config, sc.map);
-  const train::ImageWindow w = train::network_window(sc.image.width, sc.image.height, net->config);
+  const model::ImageWindow w = model::network_window(sc.image.width, sc.image.height, net->config);
   const model::EncodedImage enc = net->encode_image(model::image_tensor(
       *be, crop_resize(sc.image, w.x0, w.y0, w.w, w.h, net->config.image_width, net->config.image_height)));
   be->finish();

@@ -8,8 +8,8 @@
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/geometry/augmentation.hpp"
+#include "trafficloc/model/network_input.hpp"
 #include "trafficloc/tensor/ops.hpp"
-#include "trafficloc/train/training_sample.hpp"
 
 namespace trafficloc::localize {
 
@@ -74,7 +74,7 @@ PreparedMap prepare_map(const model::ModelConfig& config, const PointCloud& map,
       const Eigen::Vector3f c = t.centre();
       if ((Eigen::Vector2d(c.x(), c.y()) - *options.prior).norm() > options.prior_radius) continue;
     }
-    train::PreparedTile pt = train::prepare_tile(config, map, t, options.seed + out.tiles.size());
+    model::PreparedTile pt = model::prepare_tile(config, map, t, options.seed + out.tiles.size());
     out.inputs.push_back(std::move(pt.input));
     out.normalisations.push_back(pt.normalisation);
     out.tiles.push_back(std::move(t));
@@ -148,7 +148,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   const model::ModelConfig& c = net.config;
   TL_CHECK(image.width > 0 && image.height > 0, "the image is empty");
   if (K) check_intrinsics(*K, image.width, image.height);
-  const train::ImageWindow win = train::network_window(image.width, image.height, c);
+  const model::ImageWindow win = model::network_window(image.width, image.height, c);
   // Upsampling a smaller image invents the detail the network matches on.
   TL_CHECK(win.w * 4 >= c.image_width && win.h * 4 >= c.image_height,
            "the image is " << image.width << "x" << image.height << ": the network needs at least " << c.image_width / 4

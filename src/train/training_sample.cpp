@@ -10,25 +10,6 @@
 
 namespace trafficloc::train {
 
-ImageWindow network_window(int width, int height, const model::ModelConfig& c) {
-  const double aspect = double(c.image_width) / c.image_height;
-  ImageWindow win{0, 0, width, int(std::lround(width / aspect))};
-  if (win.h > height) win = {0, 0, int(std::lround(height * aspect)), height};
-  win.x0 = (width - win.w) / 2;
-  win.y0 = (height - win.h) / 2;
-  return win;
-}
-
-PreparedTile prepare_tile(const model::ModelConfig& config, const PointCloud& map, const Tile& tile,
-                          std::uint64_t seed) {
-  PreparedTile t;
-  t.normalisation = tile_normalisation(tile, NormalisedRange::minus_one_to_one);
-  const auto indices = sample_tile_points(tile, std::size_t(config.points), seed);
-  t.input.points = normalise_points(map, indices, t.normalisation);
-  t.input.groups = make_tile_groups(t.input.points, std::size_t(config.groups), std::size_t(config.knn), seed + 1);
-  return t;
-}
-
 TrainingSample make_training_sample(const model::ModelConfig& config, const RgbImage& image,
                                     const DepthMap* depth, const Intrinsics& K, const Pose& T_cam_world,
                                     const PointCloud& map, const Tile& tile, const SampleOptions& options,
@@ -38,7 +19,7 @@ TrainingSample make_training_sample(const model::ModelConfig& config, const RgbI
                                                << "x" << image.height << " image");
   TrainingSample s;
   // Image: a centred window of the network's aspect ratio, resized to the network's size.
-  const ImageWindow full = network_window(image.width, image.height, config);
+  const model::ImageWindow full = model::network_window(image.width, image.height, config);
   int cw = full.w, ch = full.h;
   if (options.augment) {
     std::mt19937_64 rng(seed ^ 0xC0FFEEull);
@@ -55,7 +36,7 @@ TrainingSample make_training_sample(const model::ModelConfig& config, const RgbI
   if (depth) net_depth = crop_resize(*depth, x0, y0, cw, ch, config.image_width, config.image_height);
 
   // Points: normalised tile, then the z-rotation and xy shift in the normalised frame.
-  PreparedTile prepared = prepare_tile(config, map, tile, seed);
+  model::PreparedTile prepared = model::prepare_tile(config, map, tile, seed);
   const TileNormalisation& norm = prepared.normalisation;
   Pose aug;  // T_new_old in normalised units
   if (options.augment) {

@@ -13,9 +13,9 @@
 #include "trafficloc/localize/guided_matching.hpp"
 #include "trafficloc/localize/localizer.hpp"
 #include "trafficloc/model/model_loading.hpp"
+#include "trafficloc/model/network_input.hpp"
 #include "trafficloc/pose/metrics.hpp"
 #include "trafficloc/tensor/ops.hpp"
-#include "trafficloc/train/training_sample.hpp"
 
 namespace trafficloc::localize {
 namespace {
@@ -42,7 +42,7 @@ TEST(GuidedMatching, RecoversAKnownPoseFromADegradedOne) {
   const PreparedMap map = prepare_map(c, data.map(rec));
 
   tensor::NoGradGuard no_grad;
-  const train::ImageWindow win = train::network_window(image.width, image.height, c);
+  const model::ImageWindow win = model::network_window(image.width, image.height, c);
   const NetworkCrop crop{double(win.x0), double(win.y0), double(win.w) / c.image_width, double(win.h) / c.image_height,
                          c.image_width,  c.image_height};
   const model::EncodedImage enc = net->encode_image(

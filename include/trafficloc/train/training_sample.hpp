@@ -15,6 +15,7 @@
 #include "trafficloc/geometry/tiling.hpp"
 #include "trafficloc/io/image.hpp"
 #include "trafficloc/model/config.hpp"
+#include "trafficloc/model/network_input.hpp"
 #include "trafficloc/model/point_encoder.hpp"
 #include "trafficloc/train/colour_jitter.hpp"
 
@@ -28,13 +29,6 @@ struct SampleOptions {
   bool colour_jitter = true;  // with augment
   ColourJitterOptions colour;
 };
-
-// The centred window of the network's aspect ratio inside a width x height image (the crop
-// that is resized to the network's input).
-struct ImageWindow {
-  int x0 = 0, y0 = 0, w = 0, h = 0;
-};
-ImageWindow network_window(int width, int height, const model::ModelConfig& config);
 
 struct TrainingSample {
   RgbImage image;            // network input size
@@ -54,14 +48,5 @@ TrainingSample make_training_sample(const model::ModelConfig& config, const RgbI
                                     const DepthMap* depth, const Intrinsics& K, const Pose& T_cam_world,
                                     const PointCloud& map, const Tile& tile, const SampleOptions& options,
                                     std::uint64_t seed);
-
-// The network's view of a tile without any pose: N sampled points normalised and grouped,
-// and the normalisation that maps the centres back to the world.
-struct PreparedTile {
-  model::TileInput input;
-  TileNormalisation normalisation;
-};
-PreparedTile prepare_tile(const model::ModelConfig& config, const PointCloud& map, const Tile& tile,
-                          std::uint64_t seed);
 
 }  // namespace trafficloc::train
