@@ -196,46 +196,55 @@ std::string camera_groups_markdown(const std::vector<CameraGroup>& groups) {
   return md.str();
 }
 
-void write_image_csv(const std::string& path, const std::vector<ImageResult>& images) {
+namespace {
+// The header line and the rows `write_rows` writes, to a CSV file; throws when it cannot.
+template <typename Rows>
+void write_csv(const std::string& path, const char* header, Rows&& write_rows) {
   std::ofstream f(path);
   TL_CHECK(f, "cannot write " << path);
-  f << "intersection,image,ok,rre_euler_deg,rre_geodesic_deg,rte_m,centre_error_m,verdict,inliers,matches,tiles,focal,"
-       "focal_gt,image_encoder_ms,tiles_ms,pose_ms,total_ms,camera_height_m,camera_pitch_deg,score,similarity,score_"
-       "margin,"
-       "guided_rounds\n";
-  for (const ImageResult& r : images) {
-    f << r.intersection << ',' << r.image << ',' << (r.errors ? 1 : 0) << ',';
-    if (r.errors)
-      f << r.errors->rre_euler_deg << ',' << r.errors->rre_geodesic_deg << ',' << r.errors->rte_m << ','
-        << r.errors->centre_error_m << ',';
-    else
-      f << ",,,,";
-    f << r.verdict << ',' << r.inliers << ',' << r.matches << ',';
-    for (std::size_t i = 0; i < r.tiles.size(); ++i) f << (i ? " " : "") << r.tiles[i];
-    f << ',' << r.focal << ',' << r.focal_gt << ',' << r.times.image_encoder_ms << ',' << r.times.tiles_ms << ','
-      << r.times.pose_ms << ',' << r.times.total_ms << ',' << r.camera_height_m << ',' << r.camera_pitch_deg << ','
-      << r.score.total << ',' << r.score.similarity << ',' << r.score_margin << ',' << r.guided_rounds << '\n';
-  }
+  f << header << '\n';
+  write_rows(f);
   TL_CHECK(f.good(), "cannot write " << path);
+}
+}  // namespace
+
+void write_image_csv(const std::string& path, const std::vector<ImageResult>& images) {
+  const char* header =
+      "intersection,image,ok,rre_euler_deg,rre_geodesic_deg,rte_m,centre_error_m,verdict,inliers,matches,tiles,"
+      "focal,focal_gt,image_encoder_ms,tiles_ms,pose_ms,total_ms,camera_height_m,camera_pitch_deg,"
+      "score,similarity,score_margin,guided_rounds";
+  write_csv(path, header, [&](std::ofstream& f) {
+    for (const ImageResult& r : images) {
+      f << r.intersection << ',' << r.image << ',' << (r.errors ? 1 : 0) << ',';
+      if (r.errors)
+        f << r.errors->rre_euler_deg << ',' << r.errors->rre_geodesic_deg << ',' << r.errors->rte_m << ','
+          << r.errors->centre_error_m << ',';
+      else
+        f << ",,,,";
+      f << r.verdict << ',' << r.inliers << ',' << r.matches << ',';
+      for (std::size_t i = 0; i < r.tiles.size(); ++i) f << (i ? " " : "") << r.tiles[i];
+      f << ',' << r.focal << ',' << r.focal_gt << ',' << r.times.image_encoder_ms << ',' << r.times.tiles_ms << ','
+        << r.times.pose_ms << ',' << r.times.total_ms << ',' << r.camera_height_m << ',' << r.camera_pitch_deg << ','
+        << r.score.total << ',' << r.score.similarity << ',' << r.score_margin << ',' << r.guided_rounds << '\n';
+    }
+  });
 }
 
 void write_hypotheses_csv(const std::string& path, const std::vector<ImageResult>& images) {
-  std::ofstream f(path);
-  TL_CHECK(f, "cannot write " << path);
-  f << "intersection,image,rank,source,inliers,score,similarity,weighted_similarity,frustum,coverage,groups_in_image,"
-       "heading_deg,roll_deg,pitch_deg,"
-       "height_m,rre_euler_deg,rte_m,"
-       "registered\n";
-  for (const ImageResult& r : images)
-    for (std::size_t k = 0; k < r.hypotheses.size(); ++k) {
-      const HypothesisResult& h = r.hypotheses[k];
-      f << r.intersection << ',' << r.image << ',' << k << ',' << h.source << ',' << h.inliers << ',' << h.score.total
-        << ',' << h.score.similarity << ',' << h.score.weighted_similarity << ',' << h.score.frustum << ','
-        << h.score.coverage << ',' << h.score.groups_in_image << ',' << h.attitude.roll_deg << ','
-        << h.attitude.pitch_deg << ',' << h.height << ',' << h.errors.rre_euler_deg << ',' << h.errors.rte_m << ','
-        << (h.registered ? 1 : 0) << '\n';
-    }
-  TL_CHECK(f.good(), "cannot write " << path);
+  const char* header =
+      "intersection,image,rank,source,inliers,score,similarity,weighted_similarity,frustum,coverage,"
+      "groups_in_image,heading_deg,roll_deg,pitch_deg,height_m,rre_euler_deg,rte_m,registered";
+  write_csv(path, header, [&](std::ofstream& f) {
+    for (const ImageResult& r : images)
+      for (std::size_t k = 0; k < r.hypotheses.size(); ++k) {
+        const HypothesisResult& h = r.hypotheses[k];
+        f << r.intersection << ',' << r.image << ',' << k << ',' << h.source << ',' << h.inliers << ',' << h.score.total
+          << ',' << h.score.similarity << ',' << h.score.weighted_similarity << ',' << h.score.frustum << ','
+          << h.score.coverage << ',' << h.score.groups_in_image << ',' << h.attitude.heading_deg << ','
+          << h.attitude.roll_deg << ',' << h.attitude.pitch_deg << ',' << h.height << ',' << h.errors.rre_euler_deg
+          << ',' << h.errors.rte_m << ',' << (h.registered ? 1 : 0) << '\n';
+      }
+  });
 }
 
 void write_cdf_plot(const std::string& path, const std::vector<EvalResult>& results) {
