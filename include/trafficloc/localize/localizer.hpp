@@ -7,7 +7,8 @@
 // per tile and once more on the union of their inliers. With hypothesis scoring (the default),
 // the best poses of distinct headings of every tile and of all matches together, each refined
 // on all the matches, compete on a dense score from the network's outputs (pose_score.hpp);
-// every hypothesis must satisfy the roadside camera prior (camera_prior.hpp).
+// every hypothesis must satisfy the roadside camera prior (camera_prior.hpp); the winner is
+// refined by guided re-matching (guided_matching.hpp). docs/pose_backend.md has the whole path.
 #include <Eigen/Core>
 #include <optional>
 #include <string>
