@@ -1,8 +1,11 @@
 #include "absolute_pose_estimator.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "match_checks.hpp"
 #include "trafficloc/pose/p3p.hpp"
+#include "trafficloc/pose/pnp_ransac.hpp"
 #include "trafficloc/pose/refine.hpp"
 
 namespace trafficloc::detail {
@@ -78,6 +81,7 @@ std::vector<std::uint32_t> AbsolutePoseEstimator::inliers(const Pose& model) con
 }
 
 int AbsolutePoseEstimator::polish(Pose& model, int max_rounds) const {
+  const Pose start = model;
   std::size_t count = 0;
   double best = score(model, count);
   std::vector<std::uint32_t> in = inliers(model);
@@ -95,14 +99,35 @@ int AbsolutePoseEstimator::polish(Pose& model, int max_rounds) const {
     if (next == in) break;  // LM on the same set would return the same pose
     in = std::move(next);
   }
+  if (!admissible(model)) {  // refined out of the admissible set: the start stands
+    model = start;
+    return 0;
+  }
   return kept;
+}
+
+PoseEstimate AbsolutePoseEstimator::estimate(const Pose& model, int min_inliers) const {
+  PoseEstimate e;
+  e.K = K_;
+  e.T_cam_world = model;
+  e.inliers = inliers(model);
+  e.reprojection = reprojection_stats(reprojection_errors(pixels_, points_, K_, model), e.inliers);
+  if (e.inliers.size() < std::size_t(std::max(min_inliers, 4))) {
+    e.status = PoseStatus::no_consensus;
+    e.reason = std::to_string(e.inliers.size()) + " inliers, fewer than the minimum " + std::to_string(min_inliers);
+  } else if (auto why = degeneracy(points_, &e.inliers); !why.empty()) {
+    e.status = PoseStatus::degenerate;
+    e.reason = "inliers: " + why;
+  } else {
+    e.status = PoseStatus::ok;
+  }
+  finalise_pose_fields(e);
+  return e;
 }
 
 void AbsolutePoseEstimator::local_optimise(Pose& model) const {
   // From the minimal model: LM on its inliers, re-selection, until the inlier set is stable.
-  const Pose start = model;
   polish(model, 10);
-  if (!admissible(model)) model = start;
 }
 
 }  // namespace trafficloc::detail

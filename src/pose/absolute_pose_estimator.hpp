@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "trafficloc/geometry/camera.hpp"
+#include "trafficloc/pose/pose_estimate.hpp"
 
 namespace trafficloc::detail {
 
@@ -22,16 +23,20 @@ class AbsolutePoseEstimator {
   std::size_t num_data() const { return points_.size(); }
   void minimal_solve(const std::uint32_t* sample, std::vector<Pose>& models) const;
   double score(const Pose& model, std::size_t& inlier_count) const;
-  void local_optimise(Pose& model) const;  // undone when it leaves the admissible set
+  void local_optimise(Pose& model) const;
   bool admissible(const Pose& model) const { return !admissible_ || admissible_(model); }
 
   std::vector<std::uint32_t> inliers(const Pose& model) const;
+  // The model as a result on these matches: inliers, their reprojection errors and the status
+  // (ok; no_consensus below max(min_inliers, 4) inliers; degenerate inliers).
+  PoseEstimate estimate(const Pose& model, int min_inliers) const;
 
   // Rounds of LM to convergence on the model's inliers followed by re-selection of the inliers,
   // each round kept only when it lowers the MSAC score (the score RANSAC ranks models by, so a
   // round that trades a few inliers for a better fit is kept); stops when a round changes
   // nothing, does not lower the score, lowers it by less than 1e-7 of it, or after
-  // `max_rounds`. Returns the rounds kept.
+  // `max_rounds`. A result outside the admissible set is undone (the model stays as given).
+  // Returns the rounds kept.
   int polish(Pose& model, int max_rounds) const;
 
  private:

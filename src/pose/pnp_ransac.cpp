@@ -138,21 +138,11 @@ PoseEstimate estimate_pose(const std::vector<Eigen::Vector2d>& pixels, const std
 
   // LM to convergence on the inliers, then re-select them; repeat while the set changes. A round
   // is kept when it lowers the MSAC score, even if it keeps a few fewer inliers.
-  if (options.refine) {
-    const Pose start = pose;
-    estimator.polish(pose, 10);
-    if (!estimator.admissible(pose)) pose = start;
-  }
-  std::vector<std::uint32_t> inliers = estimator.inliers(pose);
-  out.T_cam_world = pose;
-  out.inliers = inliers;
-  out.reprojection = reprojection_stats(reprojection_errors(pixels, points, K, pose), inliers);
-  if (inliers.size() < std::size_t(std::max(options.min_inliers, 4)))
-    return finish(PoseStatus::no_consensus, std::to_string(inliers.size()) + " inliers, fewer than the minimum " +
-                                                std::to_string(options.min_inliers));
-  if (auto why = detail::degeneracy(points, &inliers); !why.empty())
-    return finish(PoseStatus::degenerate, "inliers: " + why);
-  return finish(PoseStatus::ok, "");
+  if (options.refine) estimator.polish(pose, 10);
+  PoseEstimate judged = estimator.estimate(pose, options.min_inliers);
+  judged.ransac_iterations = out.ransac_iterations;
+  judged.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return judged;
 }
 
 }  // namespace trafficloc

@@ -31,30 +31,6 @@ struct HeadingPool {
   }
 };
 
-// The estimate of `pose` on the estimator's matches: inliers, reprojection, ok when enough.
-PoseEstimate estimate_of(const detail::AbsolutePoseEstimator& estimator, const Pose& pose,
-                         const std::vector<Eigen::Vector2d>& pixels, const std::vector<Eigen::Vector3d>& points,
-                         const Intrinsics& K, const PnpOptions& options) {
-  PoseEstimate e;
-  e.K = K;
-  e.T_cam_world = pose;
-  e.inliers = estimator.inliers(pose);
-  e.reprojection = reprojection_stats(reprojection_errors(pixels, points, K, pose), e.inliers);
-  const bool enough = e.inliers.size() >= std::size_t(std::max(options.min_inliers, 4));
-  if (!enough) {
-    e.status = PoseStatus::no_consensus;
-    e.reason =
-        std::to_string(e.inliers.size()) + " inliers, fewer than the minimum " + std::to_string(options.min_inliers);
-  } else if (auto why = detail::degeneracy(points, &e.inliers); !why.empty()) {
-    e.status = PoseStatus::degenerate;
-    e.reason = "inliers: " + why;
-  } else {
-    e.status = PoseStatus::ok;
-  }
-  finalise_pose_fields(e);
-  return e;
-}
-
 }  // namespace
 
 PoseEstimate pose_on_matches(const Pose& start, const std::vector<Eigen::Vector2d>& pixels,
@@ -63,11 +39,8 @@ PoseEstimate pose_on_matches(const Pose& start, const std::vector<Eigen::Vector2
   detail::check_matches(pixels, points, K, "pose_on_matches");
   detail::AbsolutePoseEstimator estimator(pixels, points, K, options.reprojection_threshold, options.admissible);
   Pose pose = start;
-  if (options.refine) {
-    estimator.polish(pose, 10);
-    if (!estimator.admissible(pose)) pose = start;
-  }
-  return estimate_of(estimator, pose, pixels, points, K, options);
+  if (options.refine) estimator.polish(pose, 10);
+  return estimator.estimate(pose, options.min_inliers);
 }
 
 std::vector<PoseEstimate> estimate_pose_hypotheses(const std::vector<Eigen::Vector2d>& pixels,
@@ -105,13 +78,10 @@ std::vector<PoseEstimate> estimate_pose_hypotheses(const std::vector<Eigen::Vect
     if (int(out.size()) >= h.max_hypotheses) break;
     if (!separated(camera_attitude(model).heading_deg)) continue;
     Pose pose = model;
-    if (options.refine) {
-      estimator.polish(pose, 10);
-      if (!estimator.admissible(pose)) pose = model;
-    }
+    if (options.refine) estimator.polish(pose, 10);
     const double heading = camera_attitude(pose).heading_deg;
     if (!separated(heading)) continue;  // the refinement turned it onto a kept heading
-    PoseEstimate e = estimate_of(estimator, pose, pixels, points, K, options);
+    PoseEstimate e = estimator.estimate(pose, options.min_inliers);
     e.ransac_iterations = first.ransac_iterations;
     if (!e.ok()) continue;
     headings.push_back(heading);
