@@ -1,17 +1,36 @@
 #include "backend_choice.hpp"
 
-#include "args.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/vk/device_profile.hpp"
 #include "trafficloc/vk/vulkan_backend.hpp"
 
 namespace trafficloc::cli {
 
-std::unique_ptr<Backend> make_backend(const std::string& backend, const std::string& device, int threads) {
+OptionSpec device_option() {
+  return {"device", "Vulkan device index or name substring (default: TRAFFICLOC_DEVICE or the best one)", true, ""};
+}
+
+OptionSpec device_profile_option() {
+  std::vector<std::string> names;
+  for (const vk::DeviceProfile& p : vk::device_profiles()) names.push_back(p.name);
+  names.push_back("none");
+  return choice_option("device-profile",
+                       "cap the Vulkan device's limits to those of a weaker device (default: "
+                       "TRAFFICLOC_DEVICE_PROFILE; see `trafficloc devices --profiles`)",
+                       "", names);
+}
+
+vk::ContextOptions vulkan_options(const ArgParser& parser) {
+  vk::ContextOptions o;
+  o.device = parser.get("device");
+  o.device_profile = parser.get("device-profile");
+  return o;
+}
+
+std::unique_ptr<Backend> make_backend(const std::string& backend, const vk::ContextOptions& vulkan, int threads) {
   if (backend == "cpu") return std::make_unique<cpu::CpuBackend>(threads);
   if (backend != "vulkan") throw UsageError("--backend expects cpu or vulkan, got '" + backend + "'");
-  vk::ContextOptions o;
-  o.device = device;
-  return std::make_unique<vk::VulkanBackend>(o);
+  return std::make_unique<vk::VulkanBackend>(vulkan);
 }
 
 }  // namespace trafficloc::cli

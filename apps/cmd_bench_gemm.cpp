@@ -8,6 +8,7 @@
 #include <random>
 
 #include "args.hpp"
+#include "backend_choice.hpp"
 #include "bench_util.hpp"
 #include "command.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
@@ -97,7 +98,8 @@ int run_bench_gemm(const Args& args) {
       "Times C = A*B (fp32, row-major) on the Vulkan device and on the CPU backend, next to a plain\n"
       "Eigen product of the same shape in the same run. Milliseconds are medians over --runs runs;\n"
       "Vulkan time is from GPU timestamps (wall time is printed next to it).",
-      {{"device", "Vulkan device index or name substring (default: TRAFFICLOC_DEVICE or the best one)"},
+      {device_option(),
+       device_profile_option(),
        {"shapes", "comma-separated MxNxK list", true,
         "576x512x256,1024x1024x1024,20480x64x64,2048x256x1024,576x256x64"},
        integer_option("runs", "timed runs per shape and backend", "7", 1),
@@ -113,7 +115,7 @@ int run_bench_gemm(const Args& args) {
   const bool json = parser.has("json");
 
   vk::ContextOptions vo;
-  vo.device = parser.get("device");
+  vo = vulkan_options(parser);
   vo.profiling = true;
   vk::VulkanBackend vkb(vo);
   if (variant == "texel") vkb.set_gemm_variant(vk::GemmVariant::Texel);

@@ -155,7 +155,7 @@ BackendFigures run_backend(const std::string& name, const ArgParser& p, const st
   BackendFigures f;
   f.backend = name;
   f.rss_reset = reset_peak_rss();
-  auto be = make_backend(name, p.get("device"), p.get_int("threads"));
+  auto be = make_backend(name, vulkan_options(p), p.get_int("threads"));
   f.device = be->name();
   const auto net = model::load_model(*be, model_path);
   std::vector<double> prep, img, tiles, pose, total;
@@ -236,7 +236,8 @@ int run_bench_localize(const Args& args) {
       "network is also timed with all tiles in one batch against one call per "
       "tile.",
       {choice_option("backend", "cpu, vulkan or both", "both", {"cpu", "vulkan", "both"}),
-       {"device", "Vulkan device index or name substring", true, ""},
+       device_option(),
+       device_profile_option(),
        threads_option(),
        {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
        integer_option("runs", "timed runs after the warm-up (median reported)", "3", 1),

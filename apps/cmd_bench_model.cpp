@@ -133,9 +133,7 @@ Timing time_model(Backend& be, const model::ModelConfig& c, int runs) {
 
 // --profile: one forward on a profiling Vulkan context (a warm-up first), the per-kernel table
 // of each stage. Timestamps around every dispatch slow it down, so it is not the timed run.
-void profile_vulkan_forward(const std::string& device, const model::ModelConfig& c, const std::string& preset) {
-  vk::ContextOptions vo;
-  vo.device = device;
+void profile_vulkan_forward(vk::ContextOptions vo, const model::ModelConfig& c, const std::string& preset) {
   vo.profiling = true;
   vk::VulkanBackend gpu(vo);
   if (!gpu.context().profiling()) {
@@ -239,18 +237,20 @@ nlohmann::json ratios(const std::vector<Row>& rows, bool print) {
 }
 
 int run_bench_model(const Args& args) {
-  ArgParser p("trafficloc bench model [--presets edge,paper] [--backends cpu,vulkan] [--runs N] [--json]\n"
-              "Times the network per image-tile pair by stage (image encoder once per image, the tile's point\n"
-              "encoder + fusion + heads, fine matching of every group) and one training step; counts the\n"
-              "GFLOP of each stage (GEMMs, convolutions, attention) and reports the peak memory, and the\n"
-              "Vulkan / CPU ratios when both backends run.",
-              {{"presets", "comma-separated model presets", true, "edge"},
-               {"backends", "comma-separated backends (cpu, vulkan)", true, "cpu,vulkan"},
-               {"device", "Vulkan device index or name substring", true, ""},
-               threads_option(),
-               integer_option("runs", "timed runs (median reported)", "3", 1),
-               flag_option("json", "print JSON instead of a table"),
-               flag_option("profile", "also print the Vulkan kernels of each stage (one profiled forward)")});
+  ArgParser p(
+      "trafficloc bench model [--presets edge,paper] [--backends cpu,vulkan] [--runs N] [--json]\n"
+      "Times the network per image-tile pair by stage (image encoder once per image, the tile's point\n"
+      "encoder + fusion + heads, fine matching of every group) and one training step; counts the\n"
+      "GFLOP of each stage (GEMMs, convolutions, attention) and reports the peak memory, and the\n"
+      "Vulkan / CPU ratios when both backends run.",
+      {{"presets", "comma-separated model presets", true, "edge"},
+       {"backends", "comma-separated backends (cpu, vulkan)", true, "cpu,vulkan"},
+       device_option(),
+       device_profile_option(),
+       threads_option(),
+       integer_option("runs", "timed runs (median reported)", "3", 1),
+       flag_option("json", "print JSON instead of a table"),
+       flag_option("profile", "also print the Vulkan kernels of each stage (one profiled forward)")});
   if (!p.parse(args)) return 0;
   if (p.has("json") && p.has("profile")) throw UsageError("--profile prints kernel tables and does not combine with --json");
   const int runs = p.get_int("runs");
@@ -258,7 +258,7 @@ int run_bench_model(const Args& args) {
   const auto presets = choice_list_value(p.get("presets"), "presets", {"edge", "paper"});
   std::vector<Row> rows;
   for (const std::string& backend_name : backends) {
-    auto be = make_backend(backend_name, p.get("device"), p.get_int("threads"));
+    auto be = make_backend(backend_name, vulkan_options(p), p.get_int("threads"));
     const double gf = gemm_gflops(*be);
     for (const std::string& preset : presets) {
       Row r;
@@ -284,7 +284,8 @@ int run_bench_model(const Args& args) {
   print_table(rows);
   ratios(rows, true);
   if (p.has("profile") && std::find(backends.begin(), backends.end(), "vulkan") != backends.end())
-    for (const std::string& preset : presets) profile_vulkan_forward(p.get("device"), model::model_preset(preset), preset);
+    for (const std::string& preset : presets)
+      profile_vulkan_forward(vulkan_options(p), model::model_preset(preset), preset);
   return 0;
 }
 

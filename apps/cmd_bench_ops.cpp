@@ -9,6 +9,7 @@
 #include <random>
 
 #include "args.hpp"
+#include "backend_choice.hpp"
 #include "bench_util.hpp"
 #include "busy_neighbour.hpp"
 #include "command.hpp"
@@ -225,7 +226,8 @@ int run_bench_ops(const Args& args) {
       "Milliseconds are medians over --runs runs after one warm-up; Vulkan time is the sum of\n"
       "the GPU timestamps of its dispatches (wall time next to it). GFLOP/s for compute-bound\n"
       "ops, GB/s (input + output bytes) for memory-bound ones.",
-      {{"device", "Vulkan device index or name substring (default: TRAFFICLOC_DEVICE or the best one)", true, ""},
+      {device_option(),
+       device_profile_option(),
        integer_option("runs", "timed runs per op and backend", "5", 1),
        threads_option("CPU threads (0 = all)"),
        {"only", "comma-separated op names to run (default: all)", true, ""},
@@ -254,7 +256,7 @@ int run_bench_ops(const Args& args) {
   }
 
   vk::ContextOptions vo;
-  vo.device = parser.get("device");
+  vo = vulkan_options(parser);
   vo.profiling = true;
   vk::VulkanBackend vkb(vo);
   cpu::CpuBackend cpub(parser.get_int("threads"));

@@ -66,7 +66,8 @@ int run_demo(const Args& args) {
        integer_option("every", "localize every K-th test camera (288 in all)", "9", 1),
        {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
        choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
-       {"device", "Vulkan device index or name substring", true, ""},
+       device_option(),
+       device_profile_option(),
        threads_option(),
        flag_option("force", "write into an existing --out folder that this command did not make")});
   if (!p.parse(args)) return 0;
@@ -92,7 +93,7 @@ int run_demo(const Args& args) {
   const sim::GeneratorSettings settings = demo_settings(style, seed, threads > 0 ? threads : 2);
 
   // The model first: a missing or broken model file should fail before minutes of generation.
-  auto backend = make_backend(p.get("backend"), p.get("device"), threads);
+  auto backend = make_backend(p.get("backend"), vulkan_options(p), threads);
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);
 

@@ -52,7 +52,8 @@ int run_eval(const Args& args) {
            flag_option("allow-missing",
                        "evaluate the intersections present when some of a split's are missing (listed in the results)"),
            choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
-           {"device", "Vulkan device index or name substring", true, ""},
+           device_option(),
+           device_profile_option(),
            threads_option(),
            flag_option("quiet", "no progress lines")},
           localize_option_specs()));
@@ -83,7 +84,7 @@ int run_eval(const Args& args) {
     }
     for (const std::string& f : files) staged[f] = outputs.staged(fs::path(out) / f);
   }
-  auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
+  auto backend = make_backend(p.get("backend"), vulkan_options(p), p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);
   std::vector<localize::EvalResult> results;

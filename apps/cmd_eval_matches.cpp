@@ -53,7 +53,7 @@ int run_eval_matches(const Args& args) {
   if (!missing.empty())
     std::fprintf(stderr, "eval matches: WARNING: split %s covers only the intersections present: %s missing\n",
                  p.get("split").c_str(), joined(missing).c_str());
-  auto backend = make_backend("cpu", "", p.get_int("threads"));
+  auto backend = make_backend("cpu", {}, p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);
   const model::ModelConfig& c = net->config;

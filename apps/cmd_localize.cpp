@@ -34,7 +34,7 @@ int run_localize(const Args& args) {
        {"prior", "x,y[,radius]: only tiles within radius (default 50) metres of x,y", true, ""},
        {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
        choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
-       {"device", "Vulkan device index or name substring", true, ""},
+       device_option(), device_profile_option(),
        threads_option(),
        {"json", "write the result as JSON to this file", true, ""},
        {"overlay", "write a picture (map projected with the pose, matches) to this PNG", true, ""},
@@ -73,7 +73,7 @@ int run_localize(const Args& args) {
   }
   if (K) localize::check_intrinsics(*K, image.width, image.height);  // before the slow steps
   const PointCloud map = read_point_cloud(p.get("map"));
-  auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
+  auto backend = make_backend(p.get("backend"), vulkan_options(p), p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);
   const localize::PreparedMap prepared = localize::prepare_map(net->config, map, mo);

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "args.hpp"
+#include "backend_choice.hpp"
 #include "bench_util.hpp"
 #include "command.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
@@ -17,17 +18,19 @@ namespace trafficloc::cli {
 namespace {
 
 int run_profile(const Args& args) {
-  ArgParser p("trafficloc profile --map MAP.pcd --image CAM.png [--hfov DEG] [--model FILE] [--trace trace.json]\n"
-              "Runs one localization twice on the Vulkan device (the first run compiles the kernels) and profiles the\n"
-              "second: time per kernel (calls, total, mean, share) and per stage; the CPU backend's stages beside it.",
-              {{"map", "point cloud map", true, ""},
-               {"image", "camera image", true, ""},
-               number_option("hfov", "horizontal field of view in degrees", "90", 1, 179),
-               {"model", "model file (default: the shipped model)", true, ""},
-               {"device", "Vulkan device index or name substring", true, ""},
-               threads_option(),
-               {"trace", "write a Chrome trace (Perfetto, chrome://tracing) of the profiled run", true, ""},
-               flag_option("no-cpu", "skip the CPU backend comparison")});
+  ArgParser p(
+      "trafficloc profile --map MAP.pcd --image CAM.png [--hfov DEG] [--model FILE] [--trace trace.json]\n"
+      "Runs one localization twice on the Vulkan device (the first run compiles the kernels) and profiles the\n"
+      "second: time per kernel (calls, total, mean, share) and per stage; the CPU backend's stages beside it.",
+      {{"map", "point cloud map", true, ""},
+       {"image", "camera image", true, ""},
+       number_option("hfov", "horizontal field of view in degrees", "90", 1, 179),
+       {"model", "model file (default: the shipped model)", true, ""},
+       device_option(),
+       device_profile_option(),
+       threads_option(),
+       {"trace", "write a Chrome trace (Perfetto, chrome://tracing) of the profiled run", true, ""},
+       flag_option("no-cpu", "skip the CPU backend comparison")});
   if (!p.parse(args)) return 0;
   if (p.get("map").empty() || p.get("image").empty()) throw UsageError("--map and --image are required");
   const double hfov = p.get_double("hfov");
@@ -39,7 +42,7 @@ int run_profile(const Args& args) {
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
 
   vk::ContextOptions vo;
-  vo.device = p.get("device");
+  vo = vulkan_options(p);
   vo.profiling = true;
   vk::VulkanBackend gpu(vo);
   const auto net = model::load_model(gpu, model_path);

@@ -29,7 +29,8 @@ int run_train(const Args& args) {
                      {"mobilenet", "scratch"}),
        flag_option("unfreeze-backbone", "train the pretrained backbone too"),
        choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
-       {"device", "Vulkan device index or name substring", true, ""},
+       device_option(),
+       device_profile_option(),
        threads_option(),
        integer_option("epochs", "epochs", "25", 1),
        integer_option("images-per-tile", "B: images per tile per epoch", "8", 1),
@@ -122,7 +123,7 @@ int run_train(const Args& args) {
     };
   if (!o.init.empty() && !std::filesystem::is_regular_file(o.init))
     throw UsageError("--init " + o.init + ": no such model file");
-  auto backend = make_backend(p.get("backend"), p.get("device"), p.get_int("threads"));
+  auto backend = make_backend(p.get("backend"), vulkan_options(p), p.get_int("threads"));
   // A run that fails before its first checkpoint leaves no run folder behind (one with a
   // checkpoint stays: --resume continues it).
   const std::optional<std::filesystem::path> created = missing_ancestor(o.out);

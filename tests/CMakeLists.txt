@@ -18,4 +18,16 @@ function(trafficloc_add_test name)
     PROPERTIES ENVIRONMENT "TRAFFICLOC_VALIDATION=1" LABELS "${ARG_LABELS}")
 endfunction()
 
+# trafficloc_add_profile_tests(<target> <profile> <gtest filter>): the Vulkan tests of a test
+# executable once more, with the limits the runtime plans with capped to a device profile
+# (include/trafficloc/vk/device_profile.hpp), so CI checks the weakest legal device on lavapipe.
+# (One variable and one label: discovery would split a list. The shared main turns validation on.)
+function(trafficloc_add_profile_tests target profile filter)
+  gtest_discover_tests(${target}
+    DISCOVERY_TIMEOUT 60
+    TEST_SUFFIX ".${profile}"
+    TEST_FILTER "${filter}"
+    PROPERTIES ENVIRONMENT "TRAFFICLOC_DEVICE_PROFILE=${profile}" LABELS "${profile}")
+endfunction()
+
 trafficloc_add_subfolders()

@@ -4,7 +4,7 @@
 // (u, v) under a softmax restricted to the (2r+1)^2 window around it (clipped at borders).
 // mode 0: forward (y, centre); mode 1: backward (gs from gy, using the saved centre and y).
 #include "nn_common.glsl"
-layout(local_size_x = 16) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint MODE = 0;

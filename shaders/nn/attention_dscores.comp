@@ -4,7 +4,7 @@
 // rowdot[r] = <dO, O> of that row (o, go: (Lq, H*D)). mode 1, x: key, workgroup y: row:
 // dp = scale * p * (dp - rowdot).
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint MODE = 0;

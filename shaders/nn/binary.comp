@@ -5,7 +5,7 @@
 // constants: CPU devices (lavapipe) run every side of a branch on a push constant, and an
 // integer modulo per element costs more there than the memory traffic.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(constant_id = 0) const uint OP = 0;
 layout(constant_id = 1) const bool BROADCAST = false;
 layout(std430, binding = 0) readonly buffer A { REAL a[]; };

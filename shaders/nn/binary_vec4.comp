@@ -4,7 +4,7 @@
 // offsets are multiples of 4: on CPU devices (lavapipe) every buffer access is bounds-checked
 // and gathered per lane, so fewer, wider accesses move the same bytes in less time.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(constant_id = 0) const uint OP = 0;
 layout(constant_id = 1) const bool BROADCAST = false;
 layout(std430, binding = 0) readonly buffer A { vec4 a[]; };

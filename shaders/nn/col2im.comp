@@ -3,7 +3,7 @@
 // x (N, C, H, W) = sum of the cols entries that read each pixel (gather form, no atomics).
 // One invocation per image column, looping over rows.
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer Cols { REAL cols[]; };
 layout(std430, binding = 1) writeonly buffer X { REAL x[]; };
 layout(push_constant) uniform P { uint N, C, H, W, kh, kw, stride, pad, Ho, Wo, c_off, x_off; } p;

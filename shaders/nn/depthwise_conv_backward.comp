@@ -3,7 +3,7 @@
 // Depthwise convolution backward. mode 0: gx, one input pixel per invocation (gather form);
 // mode 1: gw, one weight tap per invocation, summed over batch and output pixels.
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint MODE = 0;

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // y[m, c] = x[index[m], c]
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) readonly buffer I { int index[]; };
 layout(std430, binding = 2) writeonly buffer Y { REAL y[]; };

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // gx[r, c] = sum of gy[pos, c] over the output rows pos that gathered row r (CSR lists).
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer GY { REAL gy[]; };
 layout(std430, binding = 1) readonly buffer Off { int offsets[]; };
 layout(std430, binding = 2) readonly buffer Pos { int positions[]; };

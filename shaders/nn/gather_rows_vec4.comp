@@ -3,7 +3,7 @@
 // gather_rows.comp four channels at a time (vec4 loads and stores), for rows whose length and
 // offsets are multiples of 4 (see binary_vec4.comp for why).
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { vec4 x[]; };
 layout(std430, binding = 1) readonly buffer I { int index[]; };
 layout(std430, binding = 2) writeonly buffer Y { vec4 y[]; };

@@ -4,7 +4,7 @@
 // One invocation per output column ox of one (n, c, i, j) row, looping over oy: neighbouring
 // invocations touch neighbouring addresses, and the index divisions happen once.
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) writeonly buffer Cols { REAL cols[]; };
 layout(push_constant) uniform P { uint N, C, H, W, kh, kw, stride, pad, Ho, Wo, x_off, c_off; } p;

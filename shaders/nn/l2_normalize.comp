@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // y = x / max(|x|, eps) along the middle axis of (outer, n, inner); saves the clamped norm.
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) writeonly buffer Y { REAL y[]; };
 layout(std430, binding = 2) writeonly buffer N { REAL norm_out[]; };

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // gx = (gy - y <gy, y>) / norm, or gy / eps where the norm was clamped (|y| < 1).
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer Y { REAL y[]; };
 layout(std430, binding = 1) readonly buffer N { REAL norm_in[]; };
 layout(std430, binding = 2) readonly buffer GY { REAL gy[]; };

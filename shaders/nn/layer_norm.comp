@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // LayerNorm over each row with affine gamma/beta; saves mean and 1/std for the backward.
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) readonly buffer G { REAL gamma[]; };
 layout(std430, binding = 2) readonly buffer B { REAL beta[]; };

@@ -5,7 +5,7 @@
 // 2 max. aux = count of kept elements (sum, mean) or the argmax (max, first on ties, -1 when
 // nothing is kept). Nothing kept gives 0.
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint OP = 0;

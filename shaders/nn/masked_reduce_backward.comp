@@ -3,7 +3,7 @@
 // gx (outer, n, inner) from gy (outer, inner) of masked_reduce: kept elements get gy (sum) or
 // gy / count (mean), the argmax gets gy (max); every other element 0.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint OP = 0;

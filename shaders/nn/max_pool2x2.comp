@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // 2x2 max-pool, stride 2, over planes (P, H, W); idx = position (0..3) of the maximum.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) writeonly buffer Y { REAL y[]; };
 layout(std430, binding = 2) writeonly buffer I { int idx[]; };

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // gx: each input pixel takes the output gradient when it was its window's maximum.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer GY { REAL gy[]; };
 layout(std430, binding = 1) readonly buffer I { int idx[]; };
 layout(std430, binding = 2) writeonly buffer GX { REAL gx[]; };

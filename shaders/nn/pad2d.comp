@@ -3,7 +3,7 @@
 // y (planes, Ho, Wo) = x (planes, H, W) moved by (top, left), zeros outside: a zero pad, or with
 // negative offsets the crop that is its backward.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) writeonly buffer Y { REAL y[]; };
 layout(push_constant) uniform P { uint planes, H, W, Ho, Wo; int top, left; uint x_off, y_off; } p;

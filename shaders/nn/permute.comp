@@ -3,7 +3,7 @@
 // y (contiguous, shape[0..rank)) [i_0, ..., i_rank-1] = x[sum_j i_j * stride[j]]: axes permuted
 // (the strides are x's, in y's axis order).
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) writeonly buffer Y { REAL y[]; };
 layout(push_constant) uniform P { uint n, rank, x_off, y_off; uint shape[8]; uint stride[8]; } p;

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // gx (outer, n, inner) from gy (outer, inner): sum copies, mean divides by n, max routes to argmax.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint OP = 0;

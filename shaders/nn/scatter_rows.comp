@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // y[g, c] = max (is_max = 1) or mean of x[r, c] over the members r of group g; empty groups 0.
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint IS_MAX = 0;

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // gx[r, c] from its group's gradient: max routes to the arg-max row, mean divides by the size.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint IS_MAX = 0;

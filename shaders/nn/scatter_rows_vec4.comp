@@ -3,7 +3,7 @@
 // scatter_rows.comp four channels at a time (vec4 loads and stores), for rows whose length and
 // offsets are multiples of 4 (see binary_vec4.comp for why).
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // A specialization constant, not a push constant: CPU devices (lavapipe) would run both sides
 // of the branch for every invocation.
 layout(constant_id = 0) const uint IS_MAX = 0;

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Softmax (log = 0) or log-softmax (log = 1) of each row; one invocation per row.
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) writeonly buffer Y { REAL y[]; };
 layout(push_constant) uniform P { uint rows, cols, x_off, y_off, log_out; } p;

@@ -2,7 +2,7 @@
 #extension GL_GOOGLE_include_directive : require
 // Softmax: gx = y * (gy - <gy, y>); log-softmax: gx = gy - exp(y) * sum(gy).
 #include "nn_common.glsl"
-layout(local_size_x = 64) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer Y { REAL y[]; };
 layout(std430, binding = 1) readonly buffer GY { REAL gy[]; };
 layout(std430, binding = 2) writeonly buffer GX { REAL gx[]; };

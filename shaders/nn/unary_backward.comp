@@ -3,7 +3,7 @@
 // gx = gy * act'(x)
 #include "nn_common.glsl"
 #include "nn_activation.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 // The op is a specialization constant: CPU devices (lavapipe) would evaluate every branch of a
 // push-constant switch per element.
 layout(constant_id = 0) const uint OP = 0;

@@ -4,7 +4,7 @@
 // offsets are multiples of 4 (see binary_vec4.comp for why).
 #include "nn_common.glsl"
 #include "nn_activation.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(constant_id = 0) const uint OP = 0;
 layout(std430, binding = 0) readonly buffer X { vec4 x[]; };
 layout(std430, binding = 1) writeonly buffer Y { vec4 y[]; };

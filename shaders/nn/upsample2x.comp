@@ -3,7 +3,7 @@
 // Bilinear x2, edges clamped: half-pixel centres (align_corners = false) or TF's legacy
 // source = o / 2 (half_pixel = 0).
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer X { REAL x[]; };
 layout(std430, binding = 1) writeonly buffer Y { REAL y[]; };
 layout(push_constant) uniform P { uint planes, H, W, x_off, y_off, half_pixel; } p;

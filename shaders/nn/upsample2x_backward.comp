@@ -3,7 +3,7 @@
 // Backward of the bilinear x2: each input pixel gathers from the output pixels within 2 of
 // twice its position, with the forward's weights.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) readonly buffer GY { REAL gy[]; };
 layout(std430, binding = 1) writeonly buffer GX { REAL gx[]; };
 layout(push_constant) uniform P { uint planes, H, W, gy_off, gx_off, half_pixel; } p;

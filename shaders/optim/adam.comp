@@ -3,7 +3,7 @@
 // One Adam / AdamW step on a parameter tensor (in place on param, m, v). The learning-rate
 // schedule and the bias corrections 1 - beta^t are computed on the host.
 #include "nn_common.glsl"
-layout(local_size_x = 256) in;
+layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;
 layout(std430, binding = 0) buffer Param { REAL param[]; };
 layout(std430, binding = 1) readonly buffer Grad { REAL grad[]; };
 layout(std430, binding = 2) buffer M { REAL m1[]; };

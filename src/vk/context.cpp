@@ -21,6 +21,23 @@ bool overlaps(const Range& a, const Range& b) {
   return a.buffer == b.buffer && a.begin < b.end && b.begin < a.end;
 }
 
+std::string profile_note(const DeviceInfo& d) {
+  return d.profile.empty() ? std::string() : " (device profile " + d.profile + ")";
+}
+
+// A pipeline layout with more descriptors of a kind than the stage may use is invalid usage;
+// kernels that need more have a fallback (VulkanKernels), so reaching this is a bug.
+void check_descriptor_counts(const DeviceInfo& d, const std::string& kernel, std::span<const Binding> bindings) {
+  uint32_t storage = 0, texel = 0;
+  for (const Binding& b : bindings) (b.as == BindAs::StorageBuffer ? storage : texel)++;
+  if (storage > d.max_storage_buffers_per_stage || texel > d.max_sampled_per_stage ||
+      storage + texel > d.max_resources_per_stage)
+    throw VulkanError("vulkan dispatch " + kernel + ": " + std::to_string(storage) + " storage buffers and " +
+                      std::to_string(texel) + " texel buffers exceed what one shader stage may bind (" +
+                      std::to_string(d.max_storage_buffers_per_stage) + " and " +
+                      std::to_string(d.max_sampled_per_stage) + ")" + profile_note(d));
+}
+
 }  // namespace
 
 uint32_t float_bits(float f) {
@@ -44,6 +61,12 @@ Context::Impl::Impl(const ContextOptions& opts) : options(opts) {
   const uint32_t chosen = choose_device(infos, options.device);
   physical = pds[chosen];
   info = infos[chosen];
+  if (options.profile) {
+    info = apply_profile(info, *options.profile);
+  } else {
+    const std::string profile = options.device_profile.empty() ? device_profile_from_env() : options.device_profile;
+    if (!profile.empty() && profile != "none") info = apply_profile(info, find_device_profile(profile));
+  }
   if (info.api_version < VK_API_VERSION_1_2)
     throw VulkanError("device '" + info.name + "' supports only Vulkan " + info.api_version_string() +
                       "; trafficloc needs 1.2");
@@ -118,6 +141,10 @@ Context::Context(const ContextOptions& options) : impl_(std::make_unique<Impl>(o
 Context::~Context() = default;
 
 const DeviceInfo& Context::device() const { return impl_->info; }
+uint32_t Context::local_size(uint32_t preferred) const {
+  const DeviceInfo& d = impl_->info;
+  return std::max(1u, std::min({preferred, d.max_workgroup_invocations, d.max_workgroup_size[0]}));
+}
 const ContextOptions& Context::options() const { return impl_->options; }
 Profiler& Context::profiler() { return impl_->profiler; }
 bool Context::profiling() const { return impl_->profiling; }
@@ -125,6 +152,8 @@ bool Context::unified_memory() const { return impl_->staging_memory == nullptr; 
 uint64_t Context::dispatch_count() const { return impl_->dispatches; }
 uint64_t Context::submit_count() const { return impl_->submits; }
 uint64_t Context::barrier_count() const { return impl_->barriers; }
+void Context::count_host_fallback() { impl_->host_fallbacks++; }
+uint64_t Context::host_fallback_count() const { return impl_->host_fallbacks; }
 std::size_t Context::memory_reserved_bytes() const { return impl_->device_memory->reserved_bytes(); }
 std::size_t Context::memory_in_use_bytes() const { return impl_->device_memory->used_bytes(); }
 
@@ -358,6 +387,11 @@ void Context::finish() {
 // Memory
 
 BufferPtr Context::allocate(std::size_t bytes, Backend& owner) {
+  const DeviceInfo& d = impl_->info;
+  if (bytes > d.max_memory_allocation_size)
+    throw VulkanError("a buffer of " + std::to_string(bytes >> 20) + " MiB exceeds the largest allocation of " +
+                      d.name + (d.profile.empty() ? "" : " under profile " + d.profile) + " (" +
+                      std::to_string(d.max_memory_allocation_size >> 20) + " MiB)");
   auto range = impl_->device_memory->allocate(bytes);
   return std::make_shared<DeviceBuffer>(*impl_->device_memory, range, bytes, owner, impl_->device);
 }
@@ -404,8 +438,14 @@ void Context::prepare(const Kernel& kernel, std::span<const BindAs> layout) { im
 void Context::dispatch(const Kernel& kernel, std::span<const Binding> bindings, const void* push,
                        std::size_t push_bytes, uint32_t gx, uint32_t gy, uint32_t gz) {
   auto& I = *impl_;
-  TL_CHECK(push_bytes <= 128, "vulkan dispatch " << kernel.name << ": push constants of " << push_bytes
-                                                 << " bytes exceed 128");
+  TL_CHECK(push_bytes <= I.info.max_push_constants_bytes,
+           "vulkan dispatch " << kernel.name << ": push constants of " << push_bytes << " bytes exceed the "
+                              << I.info.max_push_constants_bytes << " of the device" << profile_note(I.info));
+  TL_CHECK(
+      kernel.local_size_x <= I.info.max_workgroup_invocations && kernel.local_size_x <= I.info.max_workgroup_size[0],
+      "vulkan dispatch " << kernel.name << ": workgroup size " << kernel.local_size_x << " exceeds the device limit "
+                         << I.info.max_workgroup_invocations << profile_note(I.info));
+  check_descriptor_counts(I.info, kernel.name, bindings);
   TL_CHECK(gx <= I.info.max_workgroup_count[0] && gy <= I.info.max_workgroup_count[1] &&
                gz <= I.info.max_workgroup_count[2],
            "vulkan dispatch " << kernel.name << ": " << gx << "x" << gy << "x" << gz
@@ -441,6 +481,13 @@ void Context::dispatch(const Kernel& kernel, std::span<const Binding> bindings, 
       TL_CHECK(bd.slice.offset % std::max<uint64_t>(1, I.info.min_storage_buffer_offset_alignment) == 0,
                "vulkan dispatch " << kernel.name << ": binding " << i << " offset " << bd.slice.offset
                                   << " is not aligned to " << I.info.min_storage_buffer_offset_alignment);
+      // An explicit range is what the kernel reads: refuse it rather than bind less. A binding
+      // "to the end of the buffer" only needs to reach the data, which starts at its offset.
+      if (bd.range && range > I.info.max_storage_buffer_range)
+        throw VulkanError("vulkan dispatch " + kernel.name + ": binding " + std::to_string(i) + " spans " +
+                          std::to_string(range >> 20) + " MiB, above the storage-buffer range of " +
+                          std::to_string(I.info.max_storage_buffer_range >> 20) + " MiB" + profile_note(I.info) +
+                          "; use a smaller input or a device with a larger range");
       range = std::min<std::size_t>(range, I.info.max_storage_buffer_range);
       buffer_infos[i] = {db.vk_buffer(), db.block_offset() + bd.slice.offset, range};
       writes[i].pBufferInfo = &buffer_infos[i];
@@ -448,6 +495,10 @@ void Context::dispatch(const Kernel& kernel, std::span<const Binding> bindings, 
       const std::size_t texel = bd.as == BindAs::UniformTexelRGBA32F ? 16 : 4;
       TL_CHECK(bd.slice.offset % std::max<uint64_t>(1, I.info.min_texel_buffer_offset_alignment) == 0,
                "vulkan dispatch " << kernel.name << ": texel binding " << i << " offset is not aligned");
+      if (bd.range && range / texel > I.info.max_texel_buffer_elements)
+        throw VulkanError("vulkan dispatch " + kernel.name + ": texel binding " + std::to_string(i) + " spans " +
+                          std::to_string(range / texel) + " texels, above the device's " +
+                          std::to_string(I.info.max_texel_buffer_elements) + profile_note(I.info));
       range = std::min<std::size_t>(range / texel, I.info.max_texel_buffer_elements) * texel;
       TL_CHECK(range > 0, "vulkan dispatch " << kernel.name << ": texel binding " << i << " is smaller than a texel");
       views[i] = db.view(texel == 16 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT, bd.slice.offset, range);

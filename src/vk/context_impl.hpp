@@ -64,7 +64,7 @@ struct Context::Impl {
   // Hazard tracking since the last barrier in the current batch.
   std::vector<Range> written, read;
 
-  uint64_t dispatches = 0, submits = 0, barriers = 0;
+  uint64_t dispatches = 0, submits = 0, barriers = 0, host_fallbacks = 0;
 
   Batch& batch();  // the batch being recorded (begun on demand)
   std::unique_ptr<Batch> make_batch();

@@ -94,6 +94,9 @@ DeviceInfo query_device(VkPhysicalDevice pd, uint32_t index) {
   d.min_storage_buffer_offset_alignment = lim.minStorageBufferOffsetAlignment;
   d.min_texel_buffer_offset_alignment = lim.minTexelBufferOffsetAlignment;
   d.timestamp_period_ns = lim.timestampPeriod;
+  d.max_storage_buffers_per_stage = lim.maxPerStageDescriptorStorageBuffers;
+  d.max_sampled_per_stage = lim.maxPerStageDescriptorSampledImages;
+  d.max_resources_per_stage = lim.maxPerStageResources;
 
   VkPhysicalDeviceMaintenance3Properties m3{};
   m3.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_MAINTENANCE_3_PROPERTIES;

@@ -126,6 +126,18 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
 
   int64_t c_rem = 0, bias_rem = 0;
   BufferSlice c_base = rebase(c, c_rem);
+  // The bindings reach from their aligned offsets through the last element read or written;
+  // a device whose storage-buffer range is shorter cannot run this GEMM in one dispatch.
+  auto packed_bytes = [&](const Operand& op, int64_t rows) {
+    return uint64_t(16) * uint64_t(op.offset4 + (d.batch - 1) * int64_t(op.stride4) + rows * op.ld4);
+  };
+  const uint64_t range = ctx.device().max_storage_buffer_range;
+  const uint64_t need = std::max({packed_bytes(A, d.M), packed_bytes(B, 4 * K4), uint64_t(4 * (c_rem + d.c_extent()))});
+  if (need > range)
+    throw VulkanError("gemm " + std::to_string(d.M) + "x" + std::to_string(d.N) + "x" + std::to_string(d.K) +
+                      ": an operand spans " + std::to_string(need >> 20) +
+                      " MiB, above the device's storage-buffer range of " + std::to_string(range >> 20) + " MiB" +
+                      (ctx.device().profile.empty() ? "" : " (device profile " + ctx.device().profile + ")"));
   BufferSlice bias_base = d.bias != BiasMode::None ? rebase(bias, bias_rem) : c_base;
   GemmPush push{int32_t(d.M), int32_t(d.N), int32_t(K4), int32_t(N4), A.ld4, B.ld4, int32_t(d.ldc_or_dense()),
                 A.offset4, B.offset4, int32_t(c_rem), int32_t(bias_rem), A.stride4, B.stride4,

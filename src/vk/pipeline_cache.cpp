@@ -34,9 +34,23 @@ std::string default_cache_dir() {
 std::string pipeline_key(const Kernel& k, std::span<const BindAs> layout) {
   std::string key = k.name + "|";
   for (uint32_t w : k.spec) key += std::to_string(w) + ",";
-  key += "|";
+  key += "|" + std::to_string(k.local_size_x) + "|";
   for (BindAs b : layout) key += char('0' + int(descriptor_type(b) == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER ? 0 : 1));
   return key;
+}
+
+// Whether the SPIR-V declares a specialization constant with that id (OpDecorate ... SpecId id).
+bool declares_spec_constant(const ShaderBinary& bin, uint32_t id) {
+  const auto* w = reinterpret_cast<const uint32_t*>(bin.code);
+  const std::size_t n = bin.size_bytes / 4;
+  constexpr uint32_t kOpDecorate = 71, kSpecId = 1;
+  for (std::size_t i = 5; i < n;) {
+    const uint32_t count = w[i] >> 16, op = w[i] & 0xffffu;
+    if (count == 0) break;
+    if (op == kOpDecorate && count >= 4 && w[i + 2] == kSpecId && w[i + 3] == id) return true;
+    i += count;
+  }
+  return false;
 }
 
 }  // namespace
@@ -106,6 +120,11 @@ const Pipeline& PipelineCache::get(const Kernel& kernel, std::span<const BindAs>
 
   const ShaderBinary* bin = find_shader(kernel.name);
   if (!bin) throw VulkanError("no shader named '" + kernel.name + "' is embedded in this build");
+  // Such a shader would otherwise run with workgroups of one invocation, silently.
+  if (!kernel.local_size_x && declares_spec_constant(*bin, kLocalSizeXConstantId))
+    throw VulkanError("kernel '" + kernel.name +
+                      "' takes its workgroup size from the runtime (TL_LOCAL_SIZE_X_ID) "
+                      "but was dispatched without one");
 
   auto p = std::make_unique<Pipeline>();
   p->label = kernel.name;
@@ -114,6 +133,7 @@ const Pipeline& PipelineCache::get(const Kernel& kernel, std::span<const BindAs>
     for (size_t i = 0; i < kernel.spec.size(); ++i) p->label += (i ? "," : "") + std::to_string(kernel.spec[i]);
     p->label += "]";
   }
+  if (kernel.local_size_x) p->label += "/" + std::to_string(kernel.local_size_x);
   std::vector<VkDescriptorSetLayoutBinding> bindings(layout.size());
   for (uint32_t i = 0; i < layout.size(); ++i) {
     bindings[i].binding = i;
@@ -144,13 +164,19 @@ const Pipeline& PipelineCache::get(const Kernel& kernel, std::span<const BindAs>
   VkShaderModule module;
   TL_VK(api().vkCreateShaderModule(device_, &sm, nullptr, &module), "vkCreateShaderModule");
 
-  std::vector<VkSpecializationMapEntry> entries(kernel.spec.size());
+  // Constants 0, 1, ... from kernel.spec, then the workgroup size the runtime chose.
+  std::vector<uint32_t> words = kernel.spec;
+  std::vector<VkSpecializationMapEntry> entries(words.size());
   for (uint32_t i = 0; i < entries.size(); ++i) entries[i] = {i, 4 * i, 4};
+  if (kernel.local_size_x) {
+    entries.push_back({kLocalSizeXConstantId, uint32_t(4 * words.size()), 4});
+    words.push_back(kernel.local_size_x);
+  }
   VkSpecializationInfo spec{};
   spec.mapEntryCount = static_cast<uint32_t>(entries.size());
   spec.pMapEntries = entries.data();
-  spec.dataSize = 4 * kernel.spec.size();
-  spec.pData = kernel.spec.data();
+  spec.dataSize = 4 * words.size();
+  spec.pData = words.data();
 
   VkComputePipelineCreateInfo ci{};
   ci.sType = VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO;
@@ -158,7 +184,7 @@ const Pipeline& PipelineCache::get(const Kernel& kernel, std::span<const BindAs>
   ci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
   ci.stage.module = module;
   ci.stage.pName = "main";
-  ci.stage.pSpecializationInfo = kernel.spec.empty() ? nullptr : &spec;
+  ci.stage.pSpecializationInfo = words.empty() ? nullptr : &spec;
   ci.layout = p->layout;
   VkResult r = api().vkCreateComputePipelines(device_, cache_, 1, &ci, nullptr, &p->pipeline);
   api().vkDestroyShaderModule(device_, module, nullptr);

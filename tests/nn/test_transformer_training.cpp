@@ -93,12 +93,16 @@ TEST(TransformerTraining, ForwardAndBackwardRecordIntoOneSubmission) {
   Tensor x = Tensor::from_host(be, {B, L, C}, std::span<const float>(xv));
   Tensor ctx = Tensor::from_host(be, {B, Lc, C}, std::span<const float>(cv));
   be.finish();
-  const uint64_t submits = be.context().submit_count();
+  const uint64_t submits = be.context().submit_count(), fallbacks = be.context().host_fallback_count();
   Tensor y = layer(x, ctx);
   backward(y);  // seeds ones
-  EXPECT_EQ(be.context().submit_count(), submits);  // nothing submitted yet: one command buffer
+  // Nothing submitted yet: one command buffer. Under a device profile that cannot bind some
+  // kernels' buffers (vulkan-minimum), each host fallback synchronises once at most.
+  const uint64_t on_host = be.context().host_fallback_count() - fallbacks;
+  EXPECT_LE(be.context().submit_count() - submits, on_host);
+  if (on_host == 0) EXPECT_EQ(be.context().submit_count(), submits);
   const std::vector<float> g = layer.mlp.fc2.weight.grad().to_host();
-  EXPECT_EQ(be.context().submit_count(), submits + 1);
+  if (on_host == 0) EXPECT_EQ(be.context().submit_count(), submits + 1);
   for (float v : g) EXPECT_TRUE(std::isfinite(v));
 }
 

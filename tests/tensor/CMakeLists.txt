@@ -24,3 +24,5 @@ foreach(probe IN ITEMS larger:1 smaller:2 over_128_bytes:3)
   set_tests_properties(tensor.push_constant_${what}_fails_to_compile PROPERTIES
                        PASS_REGULAR_EXPRESSION "${message}")
 endforeach()
+# The Vulkan tests again on the weakest legal device (vulkan-minimum).
+trafficloc_add_profile_tests(test_tensor vulkan-minimum "VulkanOps.*:Ops/VulkanVsCpu.*:FusedActivation.*")

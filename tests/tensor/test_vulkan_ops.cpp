@@ -121,6 +121,44 @@ TEST(VulkanOps, DiscreteGpuMemoryPathAgrees) {
   EXPECT_EQ(checked, 5);
 }
 
+TEST(VulkanOps, MinimumDeviceProfileAgreesThroughItsFallbacks) {
+  // Under `vulkan-minimum` (4 storage buffers per stage, 128 invocations, 64K texels) the
+  // kernels that bind more buffers run on the host, the others with smaller workgroups and the
+  // storage-buffer GEMM: everything must still agree with the CPU backend.
+  vk::ContextOptions o;
+  o.device_profile = "vulkan-minimum";
+  vk::VulkanBackend minimum(o);
+  ASSERT_EQ(minimum.context().device().max_storage_buffers_per_stage, 4u);
+  cpu::CpuBackend cpu_be(1);
+  const std::vector<std::pair<std::string, bool>> cases = {
+      // name, whether it needs a fallback
+      {"layer_norm", true},         {"attention", true},      {"scatter_max", true},
+      {"window_soft_argmax", true}, {"depthwise_pad1", true}, {"add", false},
+      {"softmax", false},           {"matmul_tab", false},    {"conv2d_pad1", false}};
+  int checked = 0;
+  for (const OpCase& oc : op_cases()) {
+    auto it = std::find_if(cases.begin(), cases.end(), [&](const auto& c) { return c.first == oc.name; });
+    if (it == cases.end()) continue;
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<float> u(-1.f, 1.f);
+    std::vector<std::vector<float>> inputs;
+    for (const Shape& sh : oc.inputs) {
+      inputs.emplace_back(static_cast<std::size_t>(numel_of(sh)));
+      for (float& x : inputs.back()) x = u(rng);
+    }
+    const uint64_t before = minimum.context().host_fallback_count();
+    const RunResult ref = run_case(cpu_be, oc, inputs, 13);
+    const RunResult got = run_case(minimum, oc, inputs, 13);
+    EXPECT_EQ(minimum.context().host_fallback_count() > before, it->second) << oc.name;
+    for (std::size_t j = 0; j < ref.outputs.size(); ++j)
+      expect_close(got.outputs[j], ref.outputs[j], oc.vulkan_tol, oc.name + " output");
+    for (std::size_t i = 0; i < ref.grads.size(); ++i)
+      expect_close(got.grads[i], ref.grads[i], oc.vulkan_tol, oc.name + " gradient");
+    ++checked;
+  }
+  EXPECT_EQ(checked, int(cases.size()));
+}
+
 // Runs conv2d forward on Vulkan with TRAFFICLOC_CONV2D = algo; returns the output and the
 // names of the kernels it dispatched.
 std::pair<std::vector<float>, std::vector<std::string>> conv_with(const char* algo, const Shape& xs, const Shape& ws,

@@ -211,7 +211,9 @@ TEST(Runtime, ProfilerTimesEveryDispatch) {
   uint64_t calls = 0;
   for (const auto& row : table) calls += row.calls;
   EXPECT_EQ(calls, 7u);
-  EXPECT_NE(be.context().profiler().format_table().find("linalg/gemm_texel"), std::string::npos);
+  // The variant follows the device's texel-buffer limit (a device profile may rule texels out).
+  const char* gemm_kernel = be.gemm_variant() == GemmVariant::Texel ? "linalg/gemm_texel" : "linalg/gemm_storage";
+  EXPECT_NE(be.context().profiler().format_table().find(gemm_kernel), std::string::npos);
 
   const auto path = std::filesystem::temp_directory_path() / "trafficloc_test_trace.json";
   be.context().profiler().write_chrome_trace(path.string());

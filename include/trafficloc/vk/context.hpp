@@ -14,12 +14,14 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "trafficloc/core/backend.hpp"
 #include "trafficloc/vk/device_info.hpp"
+#include "trafficloc/vk/device_profile.hpp"
 #include "trafficloc/vk/error.hpp"
 #include "trafficloc/vk/profiler.hpp"
 
@@ -34,6 +36,11 @@ struct ContextOptions {
   std::string pipeline_cache_dir;  // empty: $XDG_CACHE_HOME/trafficloc or ~/.cache/trafficloc;
                                    // "none" disables the on-disk pipeline cache
   std::size_t block_bytes = std::size_t(64) << 20;  // memory block size for sub-allocation
+  // Caps the limits the runtime plans with (device_profile.hpp): a built-in profile's name;
+  // empty: TRAFFICLOC_DEVICE_PROFILE, "none": the device's own limits. `profile`, when set,
+  // takes precedence (a custom profile, for tests).
+  std::string device_profile;
+  std::optional<DeviceProfile> profile;
 };
 
 enum class Access { Read, Write, ReadWrite };
@@ -56,10 +63,15 @@ inline Binding texel_in(const BufferSlice& s, std::size_t range = 0) { return {s
 
 // A kernel by registry name (shaders/<name>.comp) and its specialization constants, given as
 // 32-bit words for constant_id 0, 1, ... (use float_bits() for float constants).
+// Shaders whose workgroup size the runtime chooses declare
+//   layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in;   (shaders/common/nn_common.glsl)
+// and are given `local_size_x` (Context::local_size() fits a preferred size to the device).
 struct Kernel {
   std::string name;
   std::vector<uint32_t> spec = {};
+  uint32_t local_size_x = 0;  // 0: the shader's own size
 };
+inline constexpr uint32_t kLocalSizeXConstantId = 100;  // = TL_LOCAL_SIZE_X_ID in the shaders
 uint32_t float_bits(float f);
 
 // Identifies one flush(); wait() on it returns when that submission has completed.
@@ -72,7 +84,10 @@ class Context {
   Context(const Context&) = delete;
   Context& operator=(const Context&) = delete;
 
+  // The device's limits, capped by the device profile when one is in effect.
   const DeviceInfo& device() const;
+  // The largest 1-D workgroup size not above `preferred` that the device allows.
+  uint32_t local_size(uint32_t preferred) const;
   const ContextOptions& options() const;
   Profiler& profiler();
   bool profiling() const;
@@ -117,6 +132,10 @@ class Context {
   uint64_t dispatch_count() const;  // dispatches recorded since creation
   uint64_t submit_count() const;    // vkQueueSubmit calls since creation
   uint64_t barrier_count() const;   // pipeline barriers recorded since creation
+  // Kernels run on the host because the device cannot bind their buffers (see
+  // src/tensor/vulkan/host_fallback.hpp): how many.
+  void count_host_fallback();
+  uint64_t host_fallback_count() const;
   std::size_t memory_reserved_bytes() const;  // device memory held in blocks
   std::size_t memory_in_use_bytes() const;    // bytes in live buffers
 

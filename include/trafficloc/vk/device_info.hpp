@@ -41,6 +41,14 @@ struct DeviceInfo {
   uint64_t min_storage_buffer_offset_alignment = 0;
   uint64_t min_texel_buffer_offset_alignment = 0;
   uint64_t max_memory_allocation_size = 0;
+  // Descriptors one compute shader may bind: storage buffers, and uniform texel buffers (which
+  // count against maxPerStageDescriptorSampledImages), and all resources together.
+  uint32_t max_storage_buffers_per_stage = 0;
+  uint32_t max_sampled_per_stage = 0;
+  uint32_t max_resources_per_stage = 0;
+  // The device profile whose caps were applied to the limits above (empty: none); see
+  // device_profile.hpp.
+  std::string profile;
   std::string uuid;  // pipelineCacheUUID as hex, keys the pipeline cache file
 };
 

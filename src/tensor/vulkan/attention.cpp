@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "dispatch.hpp"
+#include "host_fallback.hpp"
 #include "vulkan_kernels.hpp"
 
 namespace trafficloc::tensor::vulkan {
@@ -30,6 +31,7 @@ void VulkanKernels::attention_forward(const Tensor& q, const Tensor& k, const Te
                                           u32((Lq + 47) / 48), u32(H), u32(B));
     return;
   }
+  if (!binds(q, 5)) return on_host(&detail::Kernels::attention_forward, q, q, k, v, o, lse, B, Lq, Lk, H, D, scale);
   struct { uint32_t Lq, Lk, H, C, q_off, k_off, v_off, o_off, l_off; float scale; } p{
       u32(Lq), u32(Lk), u32(H), u32(C), off(q), off(k), off(v), off(o), off(lse), scale};
   // The head dimension is a specialization constant: registers for q and the accumulator.
@@ -46,7 +48,7 @@ bool VulkanKernels::attention_backward(const Tensor& q, const Tensor& k, const T
   int64_t nl = 0;
   for (int s : head_to_logit) nl += s >= 0;
   // The fused kernels read q, k, v, dO as RGBA32F texels and take at most 8 logit slots.
-  bool fits = D % 4 == 0 && D <= 128 && (nl == 0 || H <= 8) && B <= 65535 && H <= 65535;
+  bool fits = D % 4 == 0 && D <= 128 && (nl == 0 || H <= 8) && B <= 65535 && H <= 65535 && binds(q, 5);
   for (const Tensor* t : {&q, &k, &v, &go}) {
     fits = fits && t->offset() % 4 == 0 &&
            (t->buffer()->size_bytes() - base_bytes(*t, true)) / 16 <= ctx.device().max_texel_buffer_elements;
@@ -103,6 +105,7 @@ void VulkanKernels::attention_probs(const Tensor& s, const Tensor& lse, int64_t 
 void VulkanKernels::attention_dscores(const Tensor& prob, const Tensor& dp, const Tensor& o,
                                       const Tensor& go, int64_t H, int64_t Lq, int64_t Lk,
                                       int64_t D, float scale) {
+  if (!binds(prob, 5)) return on_host(&detail::Kernels::attention_dscores, prob, prob, dp, o, go, H, Lq, Lk, D, scale);
   Tensor rowdot = Tensor::empty(prob.backend(), {H * Lq});
   struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off; float scale; } p{
       u32(H), u32(Lq), u32(Lk), u32(D), off(prob), off(dp), off(o), off(go), off(rowdot), scale};
@@ -110,8 +113,8 @@ void VulkanKernels::attention_dscores(const Tensor& prob, const Tensor& dp, cons
   run_1d<shaders::nn_attention_dscores>(prob, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, H * Lq, 64, {0u});
   uint32_t gx, gy, gz;
   row_grid(H * Lq, Lk, gx, gy, gz);
-  dispatch<shaders::nn_attention_dscores>(prob, {1u}, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, gx, gy,
-                                          gz);
+  dispatch<shaders::nn_attention_dscores>(prob, {1u}, {rd(prob), rw(dp), rd(o), rd(go), rw(rowdot)}, p, gx, gy, gz,
+                                          64);  // row_grid's 64 keys per workgroup
 }
 
 }  // namespace trafficloc::tensor::vulkan

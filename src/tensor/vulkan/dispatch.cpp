@@ -1,5 +1,7 @@
 #include "dispatch.hpp"
 
+#include "host_fallback.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
 #include "trafficloc/vk/vulkan_backend.hpp"
 #include "vulkan_kernels.hpp"
 
@@ -18,6 +20,13 @@ std::size_t binding_alignment(const Tensor& t, bool texel) {
                            : info.min_storage_buffer_offset_alignment;
   return static_cast<std::size_t>(std::max<uint64_t>(a, t.element_bytes()));
 }
+
+Backend& host_backend() {
+  static cpu::CpuBackend backend(1);
+  return backend;
+}
+
+void count_host_fallback(const Tensor& any) { context_of(any).count_host_fallback(); }
 
 }  // namespace trafficloc::tensor::vulkan
 

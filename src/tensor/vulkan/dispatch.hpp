@@ -38,9 +38,18 @@ inline std::size_t base_bytes(const Tensor& t, bool texel = false) {
 inline uint32_t off(const Tensor& t) {
   return u32(int64_t((std::size_t(t.offset()) * t.element_bytes() - base_bytes(t)) / t.element_bytes()));
 }
-inline vk::Binding rd(const Tensor& t) { return vk::in(BufferSlice(t.buffer(), base_bytes(t))); }
-inline vk::Binding wr(const Tensor& t) { return vk::out(BufferSlice(t.buffer(), base_bytes(t))); }
-inline vk::Binding rw(const Tensor& t) { return vk::inout(BufferSlice(t.buffer(), base_bytes(t))); }
+// The bytes a kernel may touch from the binding's start: through the view's last element (the
+// kernels get contiguous views). Binding exactly this much lets the context refuse a view larger
+// than the device's storage-buffer range instead of binding less than the kernel reads.
+inline std::size_t span_bytes(const Tensor& t, bool texel = false) {
+  if (!t.buffer()) return 0;
+  const std::size_t end = (std::size_t(t.offset()) + std::size_t(std::max<int64_t>(t.numel(), 1))) * t.element_bytes();
+  const std::size_t bytes = std::min(end, t.buffer()->size_bytes()) - base_bytes(t, texel);
+  return texel ? (bytes + 15) / 16 * 16 : bytes;
+}
+inline vk::Binding rd(const Tensor& t) { return vk::in(BufferSlice(t.buffer(), base_bytes(t)), span_bytes(t)); }
+inline vk::Binding wr(const Tensor& t) { return vk::out(BufferSlice(t.buffer(), base_bytes(t)), span_bytes(t)); }
+inline vk::Binding rw(const Tensor& t) { return vk::inout(BufferSlice(t.buffer(), base_bytes(t)), span_bytes(t)); }
 // RGBA32F texel binding and the view's offset in 16-byte texels (offset must be a multiple of 4).
 inline vk::Binding texel_rd(const Tensor& t) {
   return vk::texel_in(BufferSlice(t.buffer(), base_bytes(t, true)));
@@ -59,26 +68,30 @@ constexpr void check_push() {
                 "push-constant struct does not match the size of its shader's push-constant block");
 }
 
-// Records Shader with specialization constants `spec` over gx x gy x gz workgroups.
+// Records Shader with specialization constants `spec` over gx x gy x gz workgroups; a shader
+// that takes its workgroup size as a constant (TL_LOCAL_SIZE_X_ID) is given `local_size_x`.
 template <class Shader, class Push>
 void dispatch(const Tensor& any, std::vector<uint32_t> spec, std::initializer_list<vk::Binding> bindings,
-              const Push& push, uint32_t gx, uint32_t gy, uint32_t gz) {
+              const Push& push, uint32_t gx, uint32_t gy, uint32_t gz, uint32_t local_size_x = 0) {
   check_push<Shader, Push>();
-  context_of(any).dispatch(vk::Kernel{Shader::name, std::move(spec)}, bindings, push, gx, gy, gz);
+  context_of(any).dispatch(vk::Kernel{Shader::name, std::move(spec), local_size_x}, bindings, push, gx, gy, gz);
 }
 
-// Records a 1-D dispatch of n invocations (local size `local`), spread over a 2-D grid when
-// the group count exceeds the 65535 that every device supports in x.
-// `spec` are the shader's specialization constants (one pipeline per distinct set).
+// Records a 1-D dispatch of n invocations, spread over a 2-D grid when the group count exceeds
+// the 65535 that every device supports in x. The workgroup size is `local` or the device's
+// largest below it (the shader takes it as a specialization constant, TL_LOCAL_SIZE_X_ID).
+// `spec` are the shader's own specialization constants (one pipeline per distinct set).
 template <class Shader, class Push>
 void run_1d(const Tensor& any, std::initializer_list<vk::Binding> bindings, const Push& push, int64_t n,
             uint32_t local, std::vector<uint32_t> spec = {}) {
   check_push<Shader, Push>();
   if (n <= 0) return;
-  const int64_t groups = (n + local - 1) / local;
-  const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, 65535));
+  vk::Context& ctx = context_of(any);
+  const uint32_t size = ctx.local_size(local);
+  const int64_t groups = (n + size - 1) / size;
+  const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, ctx.device().max_workgroup_count[0]));
   const uint32_t gy = u32((groups + gx - 1) / gx);
-  context_of(any).dispatch(vk::Kernel{Shader::name, std::move(spec)}, bindings, push, gx, gy, 1);
+  ctx.dispatch(vk::Kernel{Shader::name, std::move(spec), size}, bindings, push, gx, gy, 1);
 }
 
 }  // namespace trafficloc::tensor::vulkan

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "dispatch.hpp"
+#include "host_fallback.hpp"
 #include "vulkan_kernels.hpp"
 
 namespace trafficloc::tensor::vulkan {
@@ -108,6 +109,7 @@ void VulkanKernels::depthwise_conv(const Tensor& x, const Tensor& w, const Tenso
 void VulkanKernels::depthwise_conv_backward(const Tensor& x, const Tensor& w, const Tensor& gy,
                                             const Tensor& gx, const Tensor& gw,
                                             const ConvGeom& g) {
+  if (!binds(x, 5)) return on_host(&detail::Kernels::depthwise_conv_backward, x, x, w, gy, gx, gw, g);
   struct { GeomPush g; uint32_t x_off, w_off, gy_off, gx_off, gw_off; } p{
       geom(g), off(x), off(w), off(gy), off(gx), off(gw)};
   // Mode 0: the input gradient per input pixel; mode 1: the weight gradient.

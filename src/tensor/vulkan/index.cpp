@@ -1,5 +1,6 @@
 // Vulkan kernels: axis permutation, row gather/scatter and window soft-argmax.
 #include "dispatch.hpp"
+#include "host_fallback.hpp"
 #include "vulkan_kernels.hpp"
 
 namespace trafficloc::tensor::vulkan {
@@ -37,6 +38,7 @@ void VulkanKernels::gather_rows_backward(const Tensor& gy, const Tensor& offsets
 void VulkanKernels::scatter_rows(bool max, const Tensor& x, const Tensor& offsets,
                                  const Tensor& members, const Tensor& y, const Tensor& argmax,
                                  int64_t G, int64_t C) {
+  if (!binds(x, 5)) return on_host(&detail::Kernels::scatter_rows, x, max, x, offsets, members, y, argmax, G, C);
   struct { uint32_t G, C, x_off, o_off, m_off, y_off, a_off; } p{
       u32(G), u32(C), off(x), off(offsets), off(members), off(y), off(argmax)};
   const std::vector<uint32_t> is_max{max ? 1u : 0u};
@@ -52,6 +54,8 @@ void VulkanKernels::scatter_rows(bool max, const Tensor& x, const Tensor& offset
 void VulkanKernels::scatter_rows_backward(bool max, const Tensor& gy, const Tensor& group_of_row,
                                           const Tensor& offsets, const Tensor& argmax,
                                           const Tensor& gx, int64_t R, int64_t C) {
+  if (!binds(gy, 5))
+    return on_host(&detail::Kernels::scatter_rows_backward, gy, max, gy, group_of_row, offsets, argmax, gx, R, C);
   struct { uint32_t R, C, gy_off, g_off, o_off, a_off, gx_off; } p{
       u32(R), u32(C), off(gy), off(group_of_row), off(offsets), off(argmax), off(gx)};
   run_1d<shaders::nn_scatter_rows_backward>(gy, {rd(gy), rd(group_of_row), rd(offsets), rd(argmax), wr(gx)}, p,
@@ -61,6 +65,8 @@ void VulkanKernels::scatter_rows_backward(bool max, const Tensor& gy, const Tens
 void VulkanKernels::window_soft_argmax(const Tensor& s, const Tensor& y, const Tensor& centre,
                                        int64_t M, int64_t H, int64_t W, int64_t radius,
                                        float inv_temperature) {
+  if (!binds(s, 5))
+    return on_host(&detail::Kernels::window_soft_argmax, s, s, y, centre, M, H, W, radius, inv_temperature);
   struct { uint32_t M, H, W, radius, s_off, y_off, c_off, gy_off, gs_off; float inv_t; } p{
       u32(M), u32(H), u32(W), u32(radius), off(s), off(y), off(centre), off(y), off(s), inv_temperature};
   // Unused backward bindings point at the forward's own buffers. Mode 0: forward.
@@ -71,6 +77,9 @@ void VulkanKernels::window_soft_argmax_backward(const Tensor& s, const Tensor& c
                                                 const Tensor& y, const Tensor& gy,
                                                 const Tensor& gs, int64_t M, int64_t H, int64_t W,
                                                 int64_t radius, float inv_temperature) {
+  if (!binds(s, 5))
+    return on_host(&detail::Kernels::window_soft_argmax_backward, s, s, centre, y, gy, gs, M, H, W, radius,
+                   inv_temperature);
   struct { uint32_t M, H, W, radius, s_off, y_off, c_off, gy_off, gs_off; float inv_t; } p{
       u32(M), u32(H), u32(W), u32(radius), off(s), off(y), off(centre), off(gy), off(gs), inv_temperature};
   run_1d<shaders::match_window_soft_argmax>(s, {rd(s), rw(y), rw(centre), rd(gy), wr(gs)}, p, M, 16, {1u});

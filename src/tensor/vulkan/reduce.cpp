@@ -1,5 +1,6 @@
 // Vulkan kernels: reductions (plain and masked), softmax, LayerNorm, L2 normalisation.
 #include "dispatch.hpp"
+#include "host_fallback.hpp"
 #include "vulkan_kernels.hpp"
 
 namespace trafficloc::tensor::vulkan {
@@ -50,6 +51,7 @@ void VulkanKernels::softmax_backward(bool log, const Tensor& y, const Tensor& gy
 void VulkanKernels::layer_norm(const Tensor& x, const Tensor& gamma, const Tensor& beta, float eps,
                                const Tensor& y, const Tensor& mean, const Tensor& rstd,
                                int64_t rows, int64_t cols) {
+  if (!binds(x, 6)) return on_host(&detail::Kernels::layer_norm, x, x, gamma, beta, eps, y, mean, rstd, rows, cols);
   struct { uint32_t rows, cols, x_off, g_off, b_off, y_off, m_off, r_off; float eps; } p{
       u32(rows), u32(cols), off(x), off(gamma), off(beta), off(y), off(mean), off(rstd), eps};
   run_1d<shaders::nn_layer_norm>(x, {rd(x), rd(gamma), rd(beta), wr(y), wr(mean), wr(rstd)}, p, rows, 64);
@@ -59,6 +61,8 @@ void VulkanKernels::layer_norm_backward(const Tensor& x, const Tensor& gamma, co
                                         const Tensor& rstd, const Tensor& gy, const Tensor& gx,
                                         const Tensor& ggamma, const Tensor& gbeta, int64_t rows,
                                         int64_t cols) {
+  if (!binds(x, 8))
+    return on_host(&detail::Kernels::layer_norm_backward, x, x, gamma, mean, rstd, gy, gx, ggamma, gbeta, rows, cols);
   struct { uint32_t rows, cols, x_off, g_off, m_off, r_off, gy_off, gx_off, gg_off, gb_off; } p{
       u32(rows), u32(cols), off(x), off(gamma), off(mean), off(rstd), off(gy), off(gx), off(ggamma), off(gbeta)};
   // Mode 0: the input gradient per row; mode 1: the gamma and beta gradients per column.

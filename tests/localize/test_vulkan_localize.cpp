@@ -1,0 +1,91 @@
+// The localization path on the Vulkan backend (lavapipe under the validation layer, and under
+// whatever device profile TRAFFICLOC_DEVICE_PROFILE names: CI runs it under vulkan-minimum)
+// against the CPU backend: the shipped model's network outputs on a generated image (tile
+// ranking and matches), and a tiny trained model's pose.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <string>
+
+#include "localize_fixture.hpp"
+#include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/io/dataset.hpp"
+#include "trafficloc/localize/localizer.hpp"
+#include "trafficloc/model/model_loading.hpp"
+#include "trafficloc/pose/metrics.hpp"
+#include "trafficloc/vk/vulkan_backend.hpp"
+
+namespace trafficloc::localize {
+namespace {
+
+Localization localize_on(Backend& be, const std::string& model_path) {
+  const test::LocalizeFixture& f = test::localize_fixture();
+  const auto net = model::load_model(be, model_path);
+  const io::Dataset data(f.dataset);
+  const io::IntersectionRecord rec = data.intersection(f.intersection);
+  const PreparedMap map = prepare_map(net->config, data.map(rec));
+  return localize(*net, data.image(rec, std::size_t(f.image)), rec.images[std::size_t(f.image)].K, map);
+}
+
+// Share of a's matches that b has too, at the same pixel within `px` and the same point.
+double shared_matches(const TileMatches& a, const TileMatches& b, double px) {
+  if (a.pixels.empty()) return b.pixels.empty() ? 1.0 : 0.0;
+  int shared = 0;
+  for (std::size_t i = 0; i < a.pixels.size(); ++i)
+    for (std::size_t j = 0; j < b.pixels.size(); ++j)
+      if ((a.points[i] - b.points[j]).norm() < 1e-6 && (a.pixels[i] - b.pixels[j]).norm() < px) {
+        ++shared;
+        break;
+      }
+  return double(shared) / double(a.pixels.size());
+}
+
+TEST(VulkanLocalize, ShippedModelRanksAndMatchesLikeTheCpu) {
+  cpu::CpuBackend cpu_be(1);
+  vk::VulkanBackend vk_be;
+  const std::string model = TRAFFICLOC_SHIPPED_MODEL;
+  const Localization c = localize_on(cpu_be, model), v = localize_on(vk_be, model);
+  std::printf("device %s%s: %zu / %zu matches, %llu kernels on the host\n", vk_be.context().device().name.c_str(),
+              vk_be.context().device().profile.empty() ? "" : (" (" + vk_be.context().device().profile + ")").c_str(),
+              c.matches_all.pixels.size(), v.matches_all.pixels.size(),
+              static_cast<unsigned long long>(vk_be.context().host_fallback_count()));
+  ASSERT_EQ(c.tiles.size(), v.tiles.size());
+  ASSERT_FALSE(c.tiles.empty());
+  // The same tiles are used, their ranking scores agree to float precision.
+  for (std::size_t i = 0; i < c.tiles.size(); ++i) {
+    const auto it = std::find_if(v.tiles.begin(), v.tiles.end(), [&](const auto& t) { return t.tile == c.tiles[i].tile; });
+    ASSERT_NE(it, v.tiles.end());
+    EXPECT_NEAR(it->score, c.tiles[i].score, 1e-3 * std::max(1.0, std::abs(c.tiles[i].score))) << "tile " << c.tiles[i].tile;
+    EXPECT_EQ(it->used, c.tiles[i].used) << "tile " << c.tiles[i].tile;
+  }
+  // Nearly every match is the same point at the same pixel (a near-tie of the coarse argmax
+  // may go the other way in fp32 on another backend).
+  EXPECT_GT(c.matches_all.pixels.size(), 20u);
+  EXPECT_NEAR(double(v.matches_all.pixels.size()), double(c.matches_all.pixels.size()),
+              0.02 * double(c.matches_all.pixels.size()) + 1);
+  EXPECT_GT(shared_matches(c.matches_all, v.matches_all, 0.05), 0.95);
+}
+
+TEST(VulkanLocalize, TrainedTinyModelFindsTheSamePose) {
+  const test::LocalizeFixture& f = test::localize_fixture();
+  cpu::CpuBackend cpu_be(1);
+  vk::VulkanBackend vk_be;
+  const Localization c = localize_on(cpu_be, f.trained_model), v = localize_on(vk_be, f.trained_model);
+  ASSERT_TRUE(c.ok);
+  ASSERT_TRUE(v.ok) << v.pose.reason;
+  const io::Dataset data(f.dataset);
+  const Pose gt = data.intersection(f.intersection).images[std::size_t(f.image)].T_cam_world;
+  const PoseErrors ec = pose_errors(gt, c.pose.T_cam_world), ev = pose_errors(gt, v.pose.T_cam_world);
+  std::printf("RRE %.3f / %.3f deg, RTE %.3f / %.3f m (cpu / vulkan)\n", ec.rre_euler_deg, ev.rre_euler_deg, ec.rte_m,
+              ev.rte_m);
+  EXPECT_LT(ev.rre_euler_deg, 2.0);
+  EXPECT_LT(ev.rte_m, 0.5);
+  const PoseErrors between = pose_errors(c.pose.T_cam_world, v.pose.T_cam_world);
+  EXPECT_LT(between.rre_euler_deg, 0.5);
+  EXPECT_LT(between.rte_m, 0.1);
+  EXPECT_EQ(c.verdict, v.verdict);
+}
+
+}  // namespace
+}  // namespace trafficloc::localize
