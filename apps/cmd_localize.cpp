@@ -7,12 +7,13 @@
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
-#include "localize_options.hpp"
 #include "backend_choice.hpp"
 #include "command.hpp"
+#include "localize_options.hpp"
 #include "localize_report.hpp"
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/geometry/point_cloud_io.hpp"
+#include "trafficloc/localize/map_file.hpp"
 #include "trafficloc/localize/overlay.hpp"
 #include "trafficloc/model/model_loading.hpp"
 
@@ -23,22 +24,25 @@ namespace fs = std::filesystem;
 
 int run_localize(const Args& args) {
   ArgParser p(
-      "trafficloc localize --map MAP.pcd|.ply --image CAM.png [--intrinsics fx,fy,cx,cy | --hfov DEG] [options]\n"
+      "trafficloc localize --map MAP.pcd|.ply|.tlmap --image CAM.png [--intrinsics fx,fy,cx,cy | --hfov DEG] "
+      "[options]\n"
       "Localizes one camera image in a LiDAR map: prints the pose (T_cam_world, position, yaw/pitch/roll),\n"
       "the focal, inliers, reprojection error, time per stage and a verdict (ok / uncertain / failed).\n"
       "Without --intrinsics or --hfov the focal is estimated.",
-      with_options({{"map", "point cloud map (.pcd or .ply, metres, z up)", true, ""},
-       {"image", "camera image (PNG or JPEG, any size)", true, ""},
-       {"intrinsics", "fx,fy,cx,cy in pixels of the image", true, ""},
-       number_option("hfov", "horizontal field of view in degrees (centred principal point)", "", 1, 179),
-       {"prior", "x,y[,radius]: only tiles within radius (default 50) metres of x,y", true, ""},
-       {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
-       choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
-       device_option(), device_profile_option(),
-       threads_option(),
-       {"json", "write the result as JSON to this file", true, ""},
-       {"overlay", "write a picture (map projected with the pose, matches) to this PNG", true, ""},
-       flag_option("force", "overwrite existing --json / --overlay files")},
+      with_options({{"map", "point cloud map (.pcd or .ply, metres, z up), or a prepared map (trafficloc map prepare)",
+                     true, ""},
+                    {"image", "camera image (PNG or JPEG, any size)", true, ""},
+                    {"intrinsics", "fx,fy,cx,cy in pixels of the image", true, ""},
+                    number_option("hfov", "horizontal field of view in degrees (centred principal point)", "", 1, 179),
+                    prior_option(),
+                    {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
+                    choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
+                    device_option(),
+                    device_profile_option(),
+                    threads_option(),
+                    {"json", "write the result as JSON to this file", true, ""},
+                    {"overlay", "write a picture (map projected with the pose, matches) to this PNG", true, ""},
+                    flag_option("force", "overwrite existing --json / --overlay files")},
                    localize_option_specs()));
   if (!p.parse(args)) return 0;
   if (p.get("map").empty() || p.get("image").empty()) throw UsageError("--map and --image are required");
@@ -47,13 +51,7 @@ int run_localize(const Args& args) {
   for (const char* out : {"json", "overlay"}) check_output_file(p.get(out), out, p.has("force"));
   if (!p.get("json").empty() && p.get("json") == p.get("overlay")) throw UsageError("--json and --overlay name the same file");
   localize::MapOptions mo;
-  if (p.has("prior")) {
-    const std::vector<double> v = number_list_value(p.get("prior"), "prior");
-    if (v.size() < 2 || v.size() > 3 || (v.size() == 3 && v[2] <= 0))
-      throw UsageError("--prior expects x,y or x,y,radius (radius > 0), got '" + p.get("prior") + "'");
-    mo.prior = Eigen::Vector2d(v[0], v[1]);
-    if (v.size() == 3) mo.prior_radius = v[2];
-  }
+  read_prior_option(p, mo);
   std::vector<double> intrinsics;
   if (p.has("intrinsics")) {
     intrinsics = number_list_value(p.get("intrinsics"), "intrinsics");
@@ -72,11 +70,20 @@ int run_localize(const Args& args) {
     K = Intrinsics::from_hfov(image.width, image.height, deg * M_PI / 180);
   }
   if (K) localize::check_intrinsics(*K, image.width, image.height);  // before the slow steps
-  const PointCloud map = read_point_cloud(p.get("map"));
   auto backend = make_backend(p.get("backend"), vulkan_options(p), p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
   const auto net = model::load_model(*backend, model_path);
-  const localize::PreparedMap prepared = localize::prepare_map(net->config, map, mo);
+  // A prepared map holds the tiles ready for the network; a point cloud is cut and sampled here.
+  PointCloud map;
+  localize::PreparedMap prepared;
+  if (localize::looks_like_prepared_map(p.get("map"))) {
+    prepared = localize::read_prepared_map(p.get("map"), net->config);
+    if (mo.prior) prepared = localize::tiles_near(std::move(prepared), *mo.prior, mo.prior_radius);
+    if (!overlay_tmp.empty()) map = localize::prepared_points(prepared);
+  } else {
+    map = read_point_cloud(p.get("map"));
+    prepared = localize::prepare_map(net->config, map, mo);
+  }
   const localize::Localization r = localize::localize(*net, image, K, prepared, lo);
 
   std::fputs(localize_summary(r, K.has_value()).c_str(), stdout);

@@ -80,6 +80,19 @@ localize::LocalizeOptions localize_options_from(const ArgParser& p) {
   return o;
 }
 
+OptionSpec prior_option() {
+  return {"prior", "x,y[,radius]: only tiles within radius (default 50) metres of x,y", true, ""};
+}
+
+void read_prior_option(const ArgParser& p, localize::MapOptions& options) {
+  if (!p.has("prior")) return;
+  const std::vector<double> v = number_list_value(p.get("prior"), "prior");
+  if (v.size() < 2 || v.size() > 3 || (v.size() == 3 && v[2] <= 0))
+    throw UsageError("--prior expects x,y or x,y,radius (radius > 0), got '" + p.get("prior") + "'");
+  options.prior = Eigen::Vector2d(v[0], v[1]);
+  if (v.size() == 3) options.prior_radius = v[2];
+}
+
 std::vector<OptionSpec> with_options(std::vector<OptionSpec> base, const std::vector<OptionSpec>& extra) {
   base.insert(base.end(), extra.begin(), extra.end());
   return base;

@@ -14,6 +14,11 @@ std::vector<OptionSpec> localize_option_specs();
 
 localize::LocalizeOptions localize_options_from(const ArgParser& p);
 
+// --prior x,y[,radius]: the map tiles to keep (MapOptions::prior and prior_radius); nothing
+// when not given. Throws UsageError for a malformed value.
+OptionSpec prior_option();
+void read_prior_option(const ArgParser& p, localize::MapOptions& options);
+
 // `base` followed by `extra`.
 std::vector<OptionSpec> with_options(std::vector<OptionSpec> base, const std::vector<OptionSpec>& extra);
 

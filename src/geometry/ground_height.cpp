@@ -36,6 +36,15 @@ GroundHeight::GroundHeight(const PointCloud& map, double cell, double percentile
   }
 }
 
+GroundHeight::GroundHeight(double cell, const Eigen::Vector2d& origin, int cols, int rows, std::vector<float> z)
+    : cell_(cell), origin_(origin), cols_(cols), rows_(rows), z_(std::move(z)) {
+  TL_CHECK(cell > 0 && std::isfinite(cell), "ground grid: the cell size must be positive, got " << cell);
+  TL_CHECK(origin.allFinite(), "ground grid: the origin is not finite");
+  TL_CHECK(cols >= 0 && rows >= 0 && (cols == 0) == (rows == 0) && std::size_t(cols) * std::size_t(rows) == z_.size(),
+           "ground grid: " << rows << " x " << cols << " cells but " << z_.size() << " values");
+  for (float v : z_) TL_CHECK(std::isnan(v) || std::isfinite(v), "ground grid: an infinite height");
+}
+
 std::optional<double> GroundHeight::at(double x, double y, double radius) const {
   if (empty() || !std::isfinite(x) || !std::isfinite(y)) return std::nullopt;
   const int reach = int(std::ceil(radius / cell_));

@@ -191,8 +191,9 @@ float half_to_float(std::uint16_t h) {
 }
 
 void write_model_file(const std::string& path, const ModelFileContents& contents, Storage storage) {
-  TL_CHECK(contents.kind == "weights" || contents.kind == "checkpoint",
-           "model file '" << path << "': kind must be 'weights' or 'checkpoint', not '" << contents.kind << "'");
+  TL_CHECK(contents.kind == "weights" || contents.kind == "checkpoint" || contents.kind == "prepared-map",
+           "model file '" << path << "': kind must be 'weights', 'checkpoint' or 'prepared-map', not '" << contents.kind
+                          << "'");
   TL_CHECK(storage == Storage::f32 || storage == Storage::f16,
            "model file '" << path << "': unknown storage " << static_cast<std::uint32_t>(storage));
   const std::uint64_t elem = storage_bytes(storage);

@@ -8,6 +8,12 @@ add_test(NAME cli.unknown_device_env
   COMMAND ${CMAKE_COMMAND} -E env TRAFFICLOC_DEVICE=99 ${expect} "no Vulkan device with index 99" ${cli} bench gemm)
 add_test(NAME cli.unknown_command COMMAND ${usage} "unknown command 'frobnicate'" ${cli} frobnicate)
 add_test(NAME cli.devices COMMAND ${cli} devices)
+add_test(NAME cli.devices_under_a_profile COMMAND ${cli} devices --device-profile vulkan-minimum)
+set_tests_properties(cli.devices_under_a_profile PROPERTIES
+  PASS_REGULAR_EXPRESSION "capped by profile vulkan-minimum.*128 invocations.*4 storage buffers")
+add_test(NAME cli.unknown_device_profile_env
+  COMMAND ${CMAKE_COMMAND} -E env TRAFFICLOC_DEVICE_PROFILE=no-such-gpu
+          ${expect} "no device profile named 'no-such-gpu'" ${cli} devices)
 set_tests_properties(cli.devices PROPERTIES PASS_REGULAR_EXPRESSION "llvmpipe")
 add_test(NAME cli.bench_gemm_json COMMAND ${cli} bench gemm --json --runs 1 --shapes 33x65x17,64x64x64)
 set_tests_properties(cli.bench_gemm_json PROPERTIES
@@ -41,6 +47,30 @@ add_test(NAME cli.localize_refuses_overwrite
 set_tests_properties(cli.localize_refuses_overwrite PROPERTIES FIXTURES_REQUIRED small_dataset)
 cli_failure(eval_unknown_split "no split 'T99'" ${cli} eval --data ${small} --split T99 --model ${inter}/intersection.json)
 cli_failure(train_missing_data "dataset|cannot|not found|No such" ${cli} train --data ${small}/none --out ${small}/run)
+# A prepared map (map prepare) in place of the point cloud: written once, read back by
+# map info and localize; an existing file is kept unless --force; a model is no map.
+add_test(NAME cli.map_prepare
+  COMMAND ${cli} map prepare --map ${inter}/map.pcd --out ${small}/site.tlmap --force)
+set_tests_properties(cli.map_prepare PROPERTIES FIXTURES_REQUIRED small_dataset FIXTURES_SETUP prepared_map
+  PASS_REGULAR_EXPRESSION "wrote .*site.tlmap: [0-9]+ tiles of 4096 points")
+add_test(NAME cli.map_info COMMAND ${cli} map info ${small}/site.tlmap)
+set_tests_properties(cli.map_info PROPERTIES FIXTURES_REQUIRED prepared_map
+  PASS_REGULAR_EXPRESSION "input +4096 points, 256 groups")
+add_test(NAME cli.localize_prepared_map
+  COMMAND ${cli} localize --map ${small}/site.tlmap --image ${inter}/images/train_0000.png --hfov 90 --threads 1)
+set_tests_properties(cli.localize_prepared_map PROPERTIES FIXTURES_REQUIRED prepared_map
+  PASS_REGULAR_EXPRESSION "verdict +(ok|uncertain|failed)" FAIL_REGULAR_EXPRESSION "error:")
+add_test(NAME cli.map_prepare_refuses_overwrite
+  COMMAND ${usage} "--out ${small}/site.tlmap exists (use --force to overwrite)"
+          ${cli} map prepare --map ${inter}/map.pcd --out ${small}/site.tlmap)
+set_tests_properties(cli.map_prepare_refuses_overwrite PROPERTIES FIXTURES_REQUIRED prepared_map)
+add_test(NAME cli.localize_map_far_from_prior
+  COMMAND ${expect} "no tile within 10 m of the prior" ${cli} localize --map ${small}/site.tlmap
+          --image ${inter}/images/train_0000.png --hfov 90 --prior 5000,5000,10)
+set_tests_properties(cli.localize_map_far_from_prior PROPERTIES FIXTURES_REQUIRED prepared_map)
+cli_failure(map_info_of_a_model "not a prepared map" ${cli} map info ${PROJECT_SOURCE_DIR}/models/trafficloc_edge.model)
+cli_failure(map_info_not_a_file "not a trafficloc model file|no such file|cannot" ${cli} map info ${inter}/intersection.json)
+
 # The shipped default model (no --model) loads and runs the whole localization path on a
 # generated image (its accuracy is in docs/accuracy.md, not asserted here).
 add_test(NAME cli.localize_with_default_model
@@ -76,6 +106,9 @@ endfunction()
 set(nope "unknown option --nope (see --help)")
 set(stray "unexpected argument 'stray'")
 cli_usage(devices_unknown_option "${nope}" devices --nope)
+cli_usage(devices_unknown_profile "--device-profile expects" devices --device-profile no-such-gpu)
+cli_usage(map_prepare_needs_files "--map and --out are required" map prepare --out x.tlmap)
+cli_usage(map_prepare_bad_prior "--prior expects x,y or x,y,radius" map prepare --map a.pcd --out x.tlmap --prior 1)
 cli_usage(devices_stray "unexpected argument 'extra'" devices extra)
 cli_usage(devices_single_dash "unknown option -v" devices -v)
 cli_usage(synth_unknown_option "${nope}" synth --out x --nope)

@@ -18,7 +18,8 @@ endif()
 
 add_library(trafficloc_fuzz_models STATIC entries_models.cpp seeds_models.cpp)
 target_link_libraries(trafficloc_fuzz_models
-  PUBLIC trafficloc_fuzz_files trafficloc::nn trafficloc::model trafficloc::backbone trafficloc::cpu)
+  PUBLIC trafficloc_fuzz_files trafficloc::nn trafficloc::model trafficloc::backbone trafficloc::cpu
+         trafficloc::localize nlohmann_json::nlohmann_json)
 
 add_executable(trafficloc_fuzz_seeds make_seeds.cpp targets.cpp)
 target_link_libraries(trafficloc_fuzz_seeds PRIVATE trafficloc_fuzz_models)

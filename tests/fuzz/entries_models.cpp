@@ -1,5 +1,7 @@
 // Fuzz entries of the network files: model files and checkpoints, the TF.js importer.
+#include <algorithm>
 #include <cstring>
+#include <nlohmann/json.hpp>
 
 #include "entry_support.hpp"
 #include "fuzz_entries.hpp"
@@ -7,6 +9,7 @@
 #include "trafficloc/backbone/mobilenet_backbone.hpp"
 #include "trafficloc/backbone/tfjs_graph.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/localize/map_file.hpp"
 #include "trafficloc/model/config.hpp"
 #include "trafficloc/model/model_loading.hpp"
 #include "trafficloc/nn/adam.hpp"
@@ -27,10 +30,23 @@ cpu::CpuBackend& backend() {
 // reads models/centernet, which is not the file under test).
 bool buildable(const model::ModelConfig& c) { return c.backbone == "scratch"; }
 
+// A prepared map is read for the network input its own header names (within small bounds, as
+// the commands would with a model of that size), so its records get checked, not only its kind.
+void read_prepared_map_file(const std::string& path, const nn::ModelFileContents& c) {
+  const auto h = nlohmann::json::parse(c.config_json, nullptr, false);
+  model::ModelConfig config;
+  for (auto [key, field] : {std::pair{"points", &config.points}, {"groups", &config.groups}, {"knn", &config.knn}}) {
+    if (!h.is_object() || !h.contains(key) || !h[key].is_number_integer()) break;
+    *field = int(std::clamp<std::int64_t>(h[key].get<std::int64_t>(), 0, 1 << 14));
+  }
+  (void)localize::read_prepared_map(path, config);
+}
+
 bool read_model(const std::uint8_t* data, std::size_t size) {
   const std::string path = write_file("model.tlm", data, size);
   return guarded([&] {
     const nn::ModelFileContents c = nn::read_model_file(path);
+    if (c.kind == localize::kPreparedMapKind) return read_prepared_map_file(path, c);
     if (c.kind == "checkpoint") {
       TinyCheckpointModel net(nn::Scope::root(backend(), 1));
       nn::Adam adam(net.parameters(), nn::AdamOptions{});

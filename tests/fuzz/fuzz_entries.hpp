@@ -36,7 +36,8 @@ bool parse_dataset_json(const std::uint8_t* data, std::size_t size);
 // commands: "weights" builds the network its config describes and loads the tensors
 // (load_model, CPU backend; scratch-backbone configs within small bounds only, see
 // kFuzzModelLimits in entries.cpp), "checkpoint" loads into the small reference model of
-// tiny_checkpoint_model(). A file whose trailing checksum does not match is then read a
+// tiny_checkpoint_model(), "prepared-map" is read as a prepared map (read_prepared_map, for
+// the network input its header names, at most 2^14 each). A file whose trailing checksum does not match is then read a
 // second time with the checksum repaired, so that mutations reach the header and the tensor
 // table instead of stopping at the checksum.
 bool parse_model_file(const std::uint8_t* data, std::size_t size);

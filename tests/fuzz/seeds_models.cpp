@@ -5,6 +5,8 @@
 #include "seeds.hpp"
 #include "tiny_models.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
+#include "trafficloc/geometry/tile_groups.hpp"
+#include "trafficloc/localize/map_file.hpp"
 #include "trafficloc/model/model_loading.hpp"
 #include "trafficloc/model/trafficloc_net.hpp"
 #include "trafficloc/nn/adam.hpp"
@@ -59,6 +61,30 @@ std::vector<Seed> model_seeds(const fs::path& work) {
     text.replace(text.find(from), from.size(), "\"image_width\":1e20");
     nn::write_model_file(foreign.string(), {"weights", text, nn::snapshot(net), ""}, nn::Storage::f32);
     s.push_back({"broken_config_range.tlm", read_bytes(foreign), false});
+  }
+  {
+    // A prepared map of one tile (64 points, 8 groups, k 4), and one whose records lie.
+    model::ModelConfig small = cfg;
+    small.points = 64, small.groups = 8, small.knn = 4;
+    PointCloud cloud;
+    for (int i = 0; i < 64; ++i) cloud.xyz.emplace_back(float(i % 8), float(i / 8), float((i * 7) % 5));
+    localize::PreparedMap map;
+    map.ground = GroundHeight(cloud);
+    Tile tile;
+    tile.size = 8;
+    const TileNormalisation n = tile_normalisation(tile, NormalisedRange::minus_one_to_one);
+    model::TileInput in;
+    for (const Eigen::Vector3f& p : cloud.xyz) in.points.push_back(n.to_normalised(p));
+    in.groups = make_tile_groups(in.points, 8, 4, 1);
+    map.tiles.push_back(tile);
+    map.normalisations.push_back(n);
+    map.inputs.push_back(in);
+    const fs::path site = work / "site.tlmap";
+    localize::write_prepared_map(site.string(), map, small, {}, "map.pcd");
+    s.push_back({"prepared_map.tlmap", read_bytes(site)});
+    map.inputs[0].groups.centre_knn[5] = 99;
+    localize::write_prepared_map(site.string(), map, small, {}, "map.pcd");
+    s.push_back({"broken_prepared_map_index.tlmap", read_bytes(site), false});
   }
   Bytes magic = w32;
   magic[0] = 'X';

@@ -21,6 +21,15 @@ class GroundHeight {
   std::optional<double> at(double x, double y, double radius = 6.0) const;
   bool empty() const { return cols_ == 0; }
 
+  // The grid itself (prepared map files store it): cell size, the xy of cell (0, 0)'s corner,
+  // and rows x cols values, row-major. Throws trafficloc::Error for an inconsistent grid.
+  GroundHeight(double cell, const Eigen::Vector2d& origin, int cols, int rows, std::vector<float> z);
+  double cell() const { return cell_; }
+  const Eigen::Vector2d& origin() const { return origin_; }
+  int cols() const { return cols_; }
+  int rows() const { return rows_; }
+  const std::vector<float>& values() const { return z_; }
+
  private:
   double cell_ = 2.0;
   Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();

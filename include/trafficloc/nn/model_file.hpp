@@ -23,7 +23,7 @@ struct TensorRecord {
 enum class Storage : std::uint32_t { f32 = 0, f16 = 1 };
 
 struct ModelFileContents {
-  std::string kind;         // "weights" or "checkpoint"
+  std::string kind;         // "weights", "checkpoint" or "prepared-map" (localize/map_file.hpp)
   std::string config_json;  // the model config (preset and every dimension), JSON text
   std::vector<TensorRecord> tensors;
   std::string state_json;   // checkpoints: step, epoch, RNG states, training config; "" for weights
