@@ -25,13 +25,15 @@ endif()
 add_compile_definitions(EIGEN_MAX_ALIGN_BYTES=16)
 # And keep the executables from exporting the Eigen (and other template) code of our static
 # libraries: PCL's shared libraries would otherwise bind to our copies instead of their own.
-add_link_options(LINKER:--exclude-libs,ALL)
+# (Executables only: the runtime's shared library exists to export its code; it links no PCL.)
+string(APPEND CMAKE_EXE_LINKER_FLAGS " -Wl,--exclude-libs,ALL")
 add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wall> $<$<COMPILE_LANGUAGE:CXX>:-Wextra>)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports false positives inside Eigen's AVX-512 kernels.
   add_compile_options($<$<COMPILE_LANGUAGE:CXX>:-Wno-maybe-uninitialized>)
 endif()
 
+include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(Sanitize)
 include(Dependencies)

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/model/model_directories.hpp"
 #include "trafficloc/tensor/ops.hpp"
 
 namespace trafficloc::model {
@@ -99,10 +100,7 @@ std::string backbone_directory() {
   namespace fs = std::filesystem;
   std::vector<fs::path> candidates;
   if (const char* env = std::getenv("TRAFFICLOC_BACKBONE_DIR")) candidates.push_back(env);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "models" / "centernet");
-  candidates.push_back(fs::path(TRAFFICLOC_SOURCE_DIR) / "models" / "centernet");
+  for (const fs::path& d : model_directories()) candidates.push_back(d / "centernet");
   for (const fs::path& p : candidates)
     if (fs::exists(p / "centernet.json")) return p.string();
   throw Error("pretrained backbone files not found (models/centernet/centernet.json); set TRAFFICLOC_BACKBONE_DIR");

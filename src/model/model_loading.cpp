@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/model/model_directories.hpp"
 #include "trafficloc/nn/checkpoint.hpp"
 #include "trafficloc/nn/model_file.hpp"
 
@@ -54,14 +55,12 @@ std::string default_model_path() {
   namespace fs = std::filesystem;
   std::vector<fs::path> candidates;
   if (const char* env = std::getenv("TRAFFICLOC_MODEL")) return env;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) candidates.push_back(exe.parent_path().parent_path() / "models" / "trafficloc_edge.model");
-  candidates.push_back(fs::path(TRAFFICLOC_SOURCE_DIR) / "models" / "trafficloc_edge.model");
+  for (const fs::path& d : model_directories()) candidates.push_back(d / "trafficloc_edge.model");
   for (const fs::path& p : candidates)
     if (fs::exists(p)) return p.string();
-  throw Error("no model file given and the default models/trafficloc_edge.model was not found beside the executable "
-              "or in the source tree (use --model FILE or set TRAFFICLOC_MODEL)");
+  throw Error(
+      "no model file given and the default models/trafficloc_edge.model was not found beside the executable, "
+      "in the installed share/trafficloc/models or in the source tree (use --model FILE or set TRAFFICLOC_MODEL)");
 }
 
 void save_model(const TrafficLocNet& net, const std::string& path, bool fp16) {

@@ -6,5 +6,5 @@ trafficloc_add_test(test_geometry
     test_projection.cpp
     test_fps_grouping.cpp
     test_ground_truth.cpp
-  LIBS trafficloc::geometry ${OpenCV_LIBS}
+  LIBS trafficloc::geometry trafficloc::geometry_io ${OpenCV_LIBS}
   LABELS geometry)

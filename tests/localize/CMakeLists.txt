@@ -8,7 +8,7 @@ trafficloc_add_test(test_localize
           test_map_file.cpp
           ${PROJECT_SOURCE_DIR}/tests/train/train_fixture.cpp
           ${PROJECT_SOURCE_DIR}/apps/localize_report.cpp
-  LIBS trafficloc::localize trafficloc::train trafficloc::sim trafficloc::cpu trafficloc::vk nlohmann_json::nlohmann_json
+  LIBS trafficloc::localize trafficloc::evaluation trafficloc::train trafficloc::sim trafficloc::cpu trafficloc::vk nlohmann_json::nlohmann_json
   LABELS localize)
 target_include_directories(test_localize PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 # test_vulkan_localize.cpp runs the shipped model on Vulkan against the CPU backend.

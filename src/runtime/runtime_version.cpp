@@ -1,0 +1,7 @@
+#include "trafficloc/runtime.hpp"
+
+namespace trafficloc {
+
+const char* runtime_version() { return TRAFFICLOC_VERSION; }
+
+}  // namespace trafficloc
