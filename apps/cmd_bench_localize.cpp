@@ -19,16 +19,15 @@
 
 #include "args.hpp"
 #include "backend_choice.hpp"
+#include "bench_scene.hpp"
 #include "bench_util.hpp"
 #include "command.hpp"
 #include "process_memory.hpp"
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
-#include "trafficloc/io/dataset.hpp"
 #include "trafficloc/localize/localizer.hpp"
 #include "trafficloc/model/model_loading.hpp"
 #include "trafficloc/model/positional_encoding.hpp"
-#include "trafficloc/sim/dataset_generator.hpp"
 #include "trafficloc/tensor/ops.hpp"
 #include "trafficloc/train/training_sample.hpp"
 
@@ -38,57 +37,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace tensor;
 
-constexpr double kTargetCpuMs = 1500, kTargetRatio = 6, kTargetMemoryMb = 1024;
-
-// The model: --model, else the default model, else the work-in-progress model
-// of the source tree (beside the executable's parent folder or the working
-// directory).
-struct Scene {
-  std::string intersection;
-  PointCloud map;
-  RgbImage image;
-  Intrinsics K;
-  double generation_s = 0;
-};
-
-// The small preset's train intersection with one camera (at the junction, 7 m
-// up, pitched 20 degrees down), generated into `dir`.
-Scene make_scene(const fs::path& dir, int threads) {
-  sim::GeneratorSettings s = sim::preset_settings("small", 1);
-  std::vector<sim::IntersectionSpec> kept;
-  for (const sim::IntersectionSpec& spec : s.intersections)
-    if (spec.role == "train") {
-      kept.push_back(spec);
-      kept.back().splits = {sim::Split::train};
-      break;
-    }
-  TL_CHECK(!kept.empty(), "bench localize: the small preset has no train intersection");
-  s.intersections = kept;
-  s.protocol.train = {1, 6.0, {7.0}, 1, 30.0, {20.0}};
-  s.depth = false;
-  s.threads = threads > 0 ? threads : 2;
-  const double t0 = now_ms();
-  sim::generate_dataset(dir.string(), s);
-  Scene sc;
-  sc.generation_s = (now_ms() - t0) / 1000;
-  sc.intersection = kept.front().name;
-  const io::Dataset ds(dir.string());
-  const io::IntersectionRecord rec = ds.intersection(sc.intersection);
-  TL_CHECK(!rec.images.empty(), "bench localize: the generated intersection has no image");
-  sc.map = ds.map(rec);
-  sc.image = ds.image(rec, 0);
-  sc.K = rec.images.front().K;
-  return sc;
-}
-
-// Removes the temporary scene folder however the command ends.
-struct TempFolder {
-  fs::path path;
-  ~TempFolder() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-};
+constexpr double kTargetCpuMs = 1500, kTargetRatio = 6, kTargetMemoryMb = 1024, kTargetDeviceMb = 512;
 
 // All tiles through the point encoder, the fusion and the heads in one batch:
 // the tiles' points concatenated (group and neighbour indices offset per tile),
@@ -138,8 +87,17 @@ BatchedTiles match_tiles_batched(const model::TrafficLocNet& net, const model::E
   return out;
 }
 
+// The memory of one stage of the first (cold) localization: the peak resident set during it and
+// the Vulkan device memory held at its end (blocks are kept, so this is the peak so far).
+struct StageMemory {
+  std::string stage;
+  double peak_rss_mb = 0, device_mb = -1;
+};
+
 struct BackendFigures {
   std::string backend, device;
+  std::vector<StageMemory> memory;   // backend, model weights, map tiles, image encoder, tiles, pose
+  double device_mb_after_runs = -1;  // after every timed run: no growth means arenas are reused
   double prepare_ms = 0, image_ms = 0, tiles_ms = 0, pose_ms = 0, total_ms = 0;
   double tile_net_ms = 0;          // one tile through the network (per-tile calls), median over runs
   double tile_net_batched_ms = 0;  // per tile, all tiles in one batch
@@ -150,20 +108,33 @@ struct BackendFigures {
   int inliers = 0, matches = 0;
 };
 
-BackendFigures run_backend(const std::string& name, const ArgParser& p, const std::string& model_path, const Scene& sc,
-                           int runs) {
+BackendFigures run_backend(const std::string& name, const ArgParser& p, const std::string& model_path,
+                           const BenchScene& sc, int runs) {
   BackendFigures f;
   f.backend = name;
   f.rss_reset = reset_peak_rss();
-  auto be = make_backend(name, vulkan_options(p), p.get_int("threads"));
+  std::unique_ptr<Backend> be;
+  auto mark = [&](const char* stage) {
+    f.memory.push_back({stage, peak_rss_mb(), vulkan_reserved_mb(*be)});
+    reset_peak_rss();
+  };
+  be = make_backend(name, vulkan_options(p), p.get_int("threads"));
   f.device = be->name();
+  mark("backend");
   const auto net = model::load_model(*be, model_path);
+  be->finish();
+  mark("model weights");
   std::vector<double> prep, img, tiles, pose, total;
   for (int r = 0; r <= runs; ++r) {  // run 0 warms up (pipelines, lavapipe's JIT, arenas)
     const double t0 = now_ms();
     const localize::PreparedMap map = localize::prepare_map(net->config, sc.map);
     const double t_prep = now_ms() - t0;
-    const localize::Localization loc = localize::localize(*net, sc.image, sc.K, map);
+    localize::LocalizeOptions lo;
+    if (r == 0) {
+      mark("map tiles");
+      lo.after_stage = mark;
+    }
+    const localize::Localization loc = localize::localize(*net, sc.image, sc.K, map, lo);
     if (r == 0) continue;
     prep.push_back(t_prep);
     img.push_back(loc.times.image_encoder_ms);
@@ -179,10 +150,11 @@ BackendFigures run_backend(const std::string& name, const ArgParser& p, const st
   f.tiles_ms = median(tiles);
   f.pose_ms = median(pose);
   f.total_ms = median(total);
-  // The peaks of the localization itself, before the batched probe below
-  // allocates more.
-  f.peak_rss_mb = peak_rss_mb();
-  f.vulkan_mb = vulkan_reserved_mb(*be);
+  // The peaks of the localization itself, before the batched probe below allocates more.
+  f.peak_rss_mb = 0;
+  for (const StageMemory& m : f.memory) f.peak_rss_mb = std::max(f.peak_rss_mb, m.peak_rss_mb);
+  f.peak_rss_mb = std::max(f.peak_rss_mb, peak_rss_mb());
+  f.vulkan_mb = f.device_mb_after_runs = vulkan_reserved_mb(*be);
 
   // The tile stage's network alone: one call per tile, then all tiles in one
   // batch.
@@ -253,10 +225,9 @@ int run_bench_localize(const Args& args) {
     model::load_model(probe, model_path);
   }
 
-  TempFolder tmp{fs::temp_directory_path() / ("trafficloc_bench_localize_" + std::to_string(::getpid()))};
-  fs::remove_all(tmp.path);
+  const TempFolder tmp("trafficloc_bench_localize");
   if (!json) std::fprintf(stderr, "bench localize: generating the intersection...\n");
-  const Scene sc = make_scene(tmp.path, p.get_int("threads"));
+  const BenchScene sc = make_bench_scene(tmp.path, p.get_int("threads"));
   std::size_t tiles = 0;
   {
     cpu::CpuBackend probe(1);
@@ -298,6 +269,16 @@ int run_bench_localize(const Args& args) {
                       {"peak_rss_mb", f.peak_rss_mb},
                       {"peak_rss_per_backend", f.rss_reset},
                       {"vulkan_device_memory_mb", f.vulkan_mb < 0 ? nlohmann::json() : nlohmann::json(f.vulkan_mb)},
+                      {"memory_per_stage",
+                       [&] {
+                         nlohmann::json stages = nlohmann::json::array();
+                         for (const StageMemory& m : f.memory)
+                           stages.push_back(
+                               {{"stage", m.stage},
+                                {"peak_rss_mb", m.peak_rss_mb},
+                                {"device_mb", m.device_mb < 0 ? nlohmann::json() : nlohmann::json(m.device_mb)}});
+                         return stages;
+                       }()},
                       {"verdict", f.verdict},
                       {"inliers", f.inliers},
                       {"matches", f.matches}});
@@ -310,6 +291,10 @@ int run_bench_localize(const Args& args) {
     if (cpu_f) out["targets"]["cpu_total_met"] = cpu_f->total_ms < kTargetCpuMs;
     if (cpu_f && vk_f) out["targets"]["ratio_met"] = ratio <= kTargetRatio;
     out["targets"]["memory_met"] = peak_mb < kTargetMemoryMb;
+    if (vk_f) {
+      out["targets"]["device_memory_mb"] = kTargetDeviceMb;
+      out["targets"]["device_memory_met"] = vk_f->vulkan_mb < kTargetDeviceMb;
+    }
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -347,13 +332,36 @@ int run_bench_localize(const Args& args) {
         "similarity max difference %.2g\n",
         f.verdict.c_str(), f.inliers, f.matches, f.batched_max_diff);
   }
+  std::printf(
+      "\nmemory of the first (cold) localization, per stage: peak resident set during it; Vulkan device\n"
+      "memory held at its end (MiB)\n\n| stage |");
+  for (const auto& f : figures) std::printf(" %s peak RSS |%s", f.backend.c_str(), f.vulkan_mb >= 0 ? " device |" : "");
+  std::printf("\n|---|");
+  for (const auto& f : figures) std::printf("---:|%s", f.vulkan_mb >= 0 ? "---:|" : "");
+  std::printf("\n");
+  for (std::size_t i = 0; i < figures.front().memory.size(); ++i) {
+    std::printf("| %s |", figures.front().memory[i].stage.c_str());
+    for (const auto& f : figures) {
+      std::printf(" %.0f |", f.memory[i].peak_rss_mb);
+      if (f.vulkan_mb >= 0) std::printf(" %.0f |", f.memory[i].device_mb);
+    }
+    std::printf("\n");
+  }
+  if (vk_f)
+    std::printf("\nVulkan device memory after all %d runs: %.0f MiB (%s: the arenas are reused)\n", runs + 1,
+                vk_f->device_mb_after_runs,
+                vk_f->device_mb_after_runs <= vk_f->memory.back().device_mb ? "no growth" : "it grew");
   std::printf("\ntargets:");
   if (cpu_f)
     std::printf(" CPU total %.0f ms %s 1500 ms (%s);", cpu_f->total_ms,
                 cpu_f->total_ms < kTargetCpuMs ? "<" : ">=", cpu_f->total_ms < kTargetCpuMs ? "met" : "missed");
   if (cpu_f && vk_f)
     std::printf(" Vulkan / CPU %.2fx (%s, target <= 6x);", ratio, ratio <= kTargetRatio ? "met" : "missed");
-  std::printf(" peak memory %.0f MiB (%s, target < 1 GB)\n", peak_mb, peak_mb < kTargetMemoryMb ? "met" : "missed");
+  std::printf(" peak memory %.0f MiB (%s, target < 1 GB)", peak_mb, peak_mb < kTargetMemoryMb ? "met" : "missed");
+  if (vk_f)
+    std::printf("; Vulkan device memory %.0f MiB (%s, target < 512 MiB)", vk_f->vulkan_mb,
+                vk_f->vulkan_mb < kTargetDeviceMb ? "met" : "missed");
+  std::printf("\n");
   return 0;
 }
 

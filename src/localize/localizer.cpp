@@ -170,6 +170,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   const model::EncodedImage enc = net.encode_image(model::image_tensor(be, net_image));
   be.finish();
   out.times.image_encoder_ms = ms_since(t0);
+  if (o.after_stage) o.after_stage("image encoder");
 
   t0 = std::chrono::steady_clock::now();
   struct Candidate {
@@ -273,6 +274,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
     }
   }
   out.times.tiles_ms = ms_since(t0);
+  if (o.after_stage) o.after_stage("tiles");
 
   // Rank tiles, keep the best few.
   std::vector<int> rank(cand.size());
@@ -425,6 +427,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
   out.verdict = v.label;
   out.verdict_reason = v.reason;
   out.times.total_ms = ms_since(t_start);
+  if (o.after_stage) o.after_stage("pose");
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include "trafficloc/vk/context.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <cstring>
 
@@ -53,6 +54,7 @@ Context::Impl::Impl(const ContextOptions& opts) : options(opts) {
   options.validation = options.validation || validation_requested_by_env();
   options.profiling = options.profiling || env_flag("TRAFFICLOC_PROFILE");
   options.force_staging = options.force_staging || env_flag("TRAFFICLOC_VK_FORCE_STAGING");
+  options.time_first_dispatches = options.time_first_dispatches || env_flag("TRAFFICLOC_TIME_FIRST_DISPATCH");
   instance = std::make_unique<Instance>(options.validation);
 
   auto pds = instance->physical_devices();
@@ -154,6 +156,7 @@ uint64_t Context::submit_count() const { return impl_->submits; }
 uint64_t Context::barrier_count() const { return impl_->barriers; }
 void Context::count_host_fallback() { impl_->host_fallbacks++; }
 uint64_t Context::host_fallback_count() const { return impl_->host_fallbacks; }
+const std::vector<FirstDispatch>& Context::first_dispatches() const { return impl_->first_dispatches; }
 std::size_t Context::memory_reserved_bytes() const { return impl_->device_memory->reserved_bytes(); }
 std::size_t Context::memory_in_use_bytes() const { return impl_->device_memory->used_bytes(); }
 
@@ -454,6 +457,10 @@ void Context::dispatch(const Kernel& kernel, std::span<const Binding> bindings, 
   for (size_t i = 0; i < bindings.size(); ++i) layout[i] = bindings[i].as;
   const Pipeline& p = I.pipelines->get(kernel, layout);
   if (gx == 0 || gy == 0 || gz == 0) return;  // nothing to do
+  // The first dispatch of a pipeline alone, timed on the host (everything before it finished).
+  const bool time_this = I.options.time_first_dispatches && I.dispatched.insert(&p).second;
+  if (time_this) finish();
+  const auto t_first = std::chrono::steady_clock::now();
 
   // When timestamps would overflow this batch's query pool, submit it and continue in a new one.
   if (I.profiling && I.current && I.current->recording && I.current->queries_used + 2 > I.query_capacity) I.flush();
@@ -523,6 +530,11 @@ void Context::dispatch(const Kernel& kernel, std::span<const Binding> bindings, 
   }
   b.empty = false;
   ++I.dispatches;
+  if (time_this) {
+    finish();
+    I.first_dispatches.push_back(
+        {p.label, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_first).count()});
+  }
 }
 
 void Context::fill(const BufferSlice& dst, std::size_t bytes, uint32_t value) {

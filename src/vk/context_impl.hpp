@@ -3,6 +3,7 @@
 // buffer) being recorded plus those in flight.
 #include <deque>
 #include <memory>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -65,6 +66,9 @@ struct Context::Impl {
   std::vector<Range> written, read;
 
   uint64_t dispatches = 0, submits = 0, barriers = 0, host_fallbacks = 0;
+  // ContextOptions::time_first_dispatches: the host time of each pipeline's first dispatch.
+  std::vector<FirstDispatch> first_dispatches;
+  std::set<const Pipeline*> dispatched;
 
   Batch& batch();  // the batch being recorded (begun on demand)
   std::unique_ptr<Batch> make_batch();

@@ -85,6 +85,11 @@ set_tests_properties(cli.demo PROPERTIES TIMEOUT 600
   PASS_REGULAR_EXPRESSION "test_0192.*registered \\(RRE < 10 deg, RTE < 5 m\\): [0-3] of 3 cameras"
   FAIL_REGULAR_EXPRESSION "error:")
 
+# bench startup: a new trafficloc-localize process per run on a prepared map, CPU backend.
+add_test(NAME cli.bench_startup_cpu COMMAND ${cli} bench startup --backend cpu --runs 1 --threads 1)
+set_tests_properties(cli.bench_startup_cpu PROPERTIES TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "\\| cpu \\| [0-9]+ \\| [0-9]+ \\|.*target: CPU start-up [0-9]+ ms"
+  FAIL_REGULAR_EXPRESSION "error:")
 # bench localize: the whole path on a generated 9-tile map with the shipped model, CPU backend.
 add_test(NAME cli.bench_localize_cpu COMMAND ${cli} bench localize --backend cpu --runs 1 --threads 1)
 set_tests_properties(cli.bench_localize_cpu PROPERTIES TIMEOUT 300

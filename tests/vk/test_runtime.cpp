@@ -229,6 +229,29 @@ TEST(Runtime, ProfilerTimesEveryDispatch) {
   std::filesystem::remove(path);
 }
 
+TEST(Runtime, TimesEachPipelinesFirstDispatchAlone) {
+  ContextOptions o;
+  o.time_first_dispatches = true;
+  VulkanBackend be(o);
+  std::vector<float> a = iota_floats(64 * 64);
+  auto A = be.allocate(a.size() * 4), C = be.allocate(a.size() * 4);
+  be.upload(A, a.data(), a.size() * 4);
+  GemmDesc d{.M = 64, .N = 64, .K = 64};
+  GemmDesc dt{.M = 63, .N = 64, .K = 64, .trans_a = true};  // packs A first: a second kernel
+  for (int i = 0; i < 3; ++i) be.gemm(d, A, A, C);
+  be.gemm(dt, A, A, C);
+  be.finish();
+  const auto& first = be.context().first_dispatches();
+  ASSERT_EQ(first.size(), 2u) << "one entry per pipeline, at its first dispatch";
+  EXPECT_NE(first[0].kernel.find("linalg/gemm_"), std::string::npos) << first[0].kernel;
+  EXPECT_NE(first[1].kernel.find("linalg/gemm_pack"), std::string::npos) << first[1].kernel;
+  for (const auto& f : first) EXPECT_GT(f.ms, 0.0) << f.kernel;
+  VulkanBackend plain;
+  plain.gemm(d, plain.allocate(a.size() * 4), plain.allocate(a.size() * 4), plain.allocate(a.size() * 4));
+  plain.finish();
+  EXPECT_TRUE(plain.context().first_dispatches().empty());
+}
+
 TEST(Runtime, ValidationMessengerCatchesAnInvalidCall) {
   ContextOptions o;
   o.validation = true;

@@ -10,6 +10,7 @@
 // every hypothesis must satisfy the roadside camera prior (camera_prior.hpp); the winner is
 // refined by guided re-matching (guided_matching.hpp). docs/pose_backend.md has the whole path.
 #include <Eigen/Core>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -110,6 +111,9 @@ struct LocalizeOptions {
   // Guided re-matching of the chosen pose (PoseChoice::score): kept when it has more inliers.
   GuidedOptions guided;
   std::uint64_t seed = 1;
+  // Called after each stage ("image encoder", "tiles", "pose") with the device work finished:
+  // benchmarks read the memory of each stage there. Empty: nothing is called.
+  std::function<void(const char* stage)> after_stage;
 };
 
 inline constexpr double kMaxReprojectionShare = 0.05;  // of the image width

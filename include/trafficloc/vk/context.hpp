@@ -41,6 +41,16 @@ struct ContextOptions {
   // takes precedence (a custom profile, for tests).
   std::string device_profile;
   std::optional<DeviceProfile> profile;
+  // Runs each pipeline's first dispatch alone (submitted and waited for) and records its host
+  // time: on devices that compile kernels at their first dispatch (lavapipe) that is the compile
+  // cost, itemised (bench startup). Also TRAFFICLOC_TIME_FIRST_DISPATCH=1. Slows the first run.
+  bool time_first_dispatches = false;
+};
+
+// One pipeline's first dispatch under ContextOptions::time_first_dispatches.
+struct FirstDispatch {
+  std::string kernel;  // the pipeline's label, "nn/unary[3]/256"
+  double ms = 0;       // recording, submission and execution of that one dispatch
 };
 
 enum class Access { Read, Write, ReadWrite };
@@ -136,6 +146,7 @@ class Context {
   // src/tensor/vulkan/host_fallback.hpp): how many.
   void count_host_fallback();
   uint64_t host_fallback_count() const;
+  const std::vector<FirstDispatch>& first_dispatches() const;
   std::size_t memory_reserved_bytes() const;  // device memory held in blocks
   std::size_t memory_in_use_bytes() const;    // bytes in live buffers
 
