@@ -34,7 +34,9 @@ std::string default_cache_dir() {
 std::string pipeline_key(const Kernel& k, std::span<const BindAs> layout) {
   std::string key = k.name + "|";
   for (uint32_t w : k.spec) key += std::to_string(w) + ",";
-  key += "|" + std::to_string(k.local_size_x) + "|";
+  key += '|';
+  key += std::to_string(k.local_size_x);
+  key += '|';
   for (BindAs b : layout) key += char('0' + int(descriptor_type(b) == VK_DESCRIPTOR_TYPE_STORAGE_BUFFER ? 0 : 1));
   return key;
 }
@@ -130,10 +132,16 @@ const Pipeline& PipelineCache::get(const Kernel& kernel, std::span<const BindAs>
   p->label = kernel.name;
   if (!kernel.spec.empty()) {
     p->label += "[";
-    for (size_t i = 0; i < kernel.spec.size(); ++i) p->label += (i ? "," : "") + std::to_string(kernel.spec[i]);
+    for (size_t i = 0; i < kernel.spec.size(); ++i) {
+      if (i) p->label += ',';
+      p->label += std::to_string(kernel.spec[i]);
+    }
     p->label += "]";
   }
-  if (kernel.local_size_x) p->label += "/" + std::to_string(kernel.local_size_x);
+  if (kernel.local_size_x) {
+    p->label += '/';
+    p->label += std::to_string(kernel.local_size_x);
+  }
   std::vector<VkDescriptorSetLayoutBinding> bindings(layout.size());
   for (uint32_t i = 0; i < layout.size(); ++i) {
     bindings[i].binding = i;

@@ -91,6 +91,25 @@ TEST_P(VulkanVsCpu, ForwardAndBackwardAgree) {
 INSTANTIATE_TEST_SUITE_P(Ops, VulkanVsCpu, ::testing::ValuesIn(op_cases()),
                          [](const ::testing::TestParamInfo<OpCase>& p) { return p.param.name; });
 
+// Inputs uniform in [-1, 1] for every input of the case.
+std::vector<std::vector<float>> uniform_inputs(const OpCase& oc, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  std::vector<std::vector<float>> inputs;
+  for (const Shape& sh : oc.inputs) {
+    inputs.emplace_back(static_cast<std::size_t>(numel_of(sh)));
+    for (float& x : inputs.back()) x = u(rng);
+  }
+  return inputs;
+}
+
+void expect_same_results(const RunResult& got, const RunResult& ref, const OpCase& oc) {
+  for (std::size_t j = 0; j < ref.outputs.size(); ++j)
+    expect_close(got.outputs[j], ref.outputs[j], oc.vulkan_tol, oc.name + " output");
+  for (std::size_t i = 0; i < ref.grads.size(); ++i)
+    expect_close(got.grads[i], ref.grads[i], oc.vulkan_tol, oc.name + " gradient");
+}
+
 TEST(VulkanOps, DiscreteGpuMemoryPathAgrees) {
   // Device-local buffers with staging copies (the discrete-GPU path): uploads, downloads and
   // fills go through recorded copies, kernels are unchanged.
@@ -103,19 +122,10 @@ TEST(VulkanOps, DiscreteGpuMemoryPathAgrees) {
     if (oc.name != "attention_logits_d4" && oc.name != "layer_norm" && oc.name != "conv2d_pad1" &&
         oc.name != "scatter_max" && oc.name != "slice_rows_odd_offset")
       continue;
-    std::mt19937 rng(3);
-    std::uniform_real_distribution<float> u(-1.f, 1.f);
-    std::vector<std::vector<float>> inputs;
-    for (const Shape& sh : oc.inputs) {
-      inputs.emplace_back(static_cast<std::size_t>(numel_of(sh)));
-      for (float& x : inputs.back()) x = u(rng);
-    }
+    const std::vector<std::vector<float>> inputs = uniform_inputs(oc, 3);
     const RunResult ref = run_case(cpu_be, oc, inputs, 11);
     const RunResult got = run_case(staging, oc, inputs, 11);
-    for (std::size_t j = 0; j < ref.outputs.size(); ++j)
-      expect_close(got.outputs[j], ref.outputs[j], oc.vulkan_tol, oc.name + " output");
-    for (std::size_t i = 0; i < ref.grads.size(); ++i)
-      expect_close(got.grads[i], ref.grads[i], oc.vulkan_tol, oc.name + " gradient");
+    expect_same_results(got, ref, oc);
     ++checked;
   }
   EXPECT_EQ(checked, 5);
@@ -139,21 +149,12 @@ TEST(VulkanOps, MinimumDeviceProfileAgreesThroughItsFallbacks) {
   for (const OpCase& oc : op_cases()) {
     auto it = std::find_if(cases.begin(), cases.end(), [&](const auto& c) { return c.first == oc.name; });
     if (it == cases.end()) continue;
-    std::mt19937 rng(4);
-    std::uniform_real_distribution<float> u(-1.f, 1.f);
-    std::vector<std::vector<float>> inputs;
-    for (const Shape& sh : oc.inputs) {
-      inputs.emplace_back(static_cast<std::size_t>(numel_of(sh)));
-      for (float& x : inputs.back()) x = u(rng);
-    }
+    const std::vector<std::vector<float>> inputs = uniform_inputs(oc, 4);
     const uint64_t before = minimum.context().host_fallback_count();
     const RunResult ref = run_case(cpu_be, oc, inputs, 13);
     const RunResult got = run_case(minimum, oc, inputs, 13);
     EXPECT_EQ(minimum.context().host_fallback_count() > before, it->second) << oc.name;
-    for (std::size_t j = 0; j < ref.outputs.size(); ++j)
-      expect_close(got.outputs[j], ref.outputs[j], oc.vulkan_tol, oc.name + " output");
-    for (std::size_t i = 0; i < ref.grads.size(); ++i)
-      expect_close(got.grads[i], ref.grads[i], oc.vulkan_tol, oc.name + " gradient");
+    expect_same_results(got, ref, oc);
     ++checked;
   }
   EXPECT_EQ(checked, int(cases.size()));
