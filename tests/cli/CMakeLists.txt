@@ -68,6 +68,12 @@ add_test(NAME cli.localize_map_far_from_prior
   COMMAND ${expect} "no tile within 10 m of the prior" ${cli} localize --map ${small}/site.tlmap
           --image ${inter}/images/train_0000.png --hfov 90 --prior 5000,5000,10)
 set_tests_properties(cli.localize_map_far_from_prior PROPERTIES FIXTURES_REQUIRED prepared_map)
+# trafficloc-localize, the edge runtime's program: prepared maps only.
+set(edge $<TARGET_FILE:trafficloc_localize_edge>)
+cli_failure(edge_refuses_a_point_cloud "is not a prepared map .*trafficloc map prepare" ${edge} --map ${inter}/map.pcd
+            --image ${inter}/images/train_0000.png --hfov 90)
+cli_failure(edge_missing_map "no such file" ${edge} --map ${small}/none.tlmap --image ${inter}/images/train_0000.png --hfov 90)
+add_test(NAME cli.edge_usage COMMAND ${usage} "--map and --image are required" ${edge} --hfov 90)
 cli_failure(map_info_of_a_model "not a prepared map" ${cli} map info ${PROJECT_SOURCE_DIR}/models/trafficloc_edge.model)
 cli_failure(map_info_not_a_file "not a trafficloc model file|no such file|cannot" ${cli} map info ${inter}/intersection.json)
 
