@@ -81,10 +81,11 @@ int run_localize_command(const std::vector<std::string>& args, const LocalizeCom
     if (mo.prior) prepared = localize::tiles_near(std::move(prepared), *mo.prior, mo.prior_radius);
     if (!overlay_tmp.empty()) map = localize::prepared_points(prepared);
   } else {
-    TL_CHECK(clouds || !fs::exists(p.get("map")), "'" << p.get("map")
-                                                      << "' is not a prepared map (this program reads "
-                                                         "only those: make one with `trafficloc map prepare`)");
-    TL_CHECK(clouds, "map '" << p.get("map") << "': no such file");
+    if (!clouds) {  // the edge program: no point cloud readers
+      TL_CHECK(fs::exists(p.get("map")), "map '" << p.get("map") << "': no such file");
+      throw Error("'" + p.get("map") + "' is not a prepared map (this program reads only those: make one with " +
+                  "`trafficloc map prepare`)");
+    }
     map = command.read_point_cloud(p.get("map"));
     prepared = localize::prepare_map(net->config, map, mo);
   }

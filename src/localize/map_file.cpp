@@ -40,9 +40,7 @@ class Reader {
 
   // The record of that name with `rows` rows (-1: any) and `cols` columns (0: a 1-D record).
   const nn::TensorRecord& get(const std::string& name, int64_t rows, int64_t cols) const {
-    auto it = by_name_.find(name);
-    TL_CHECK(it != by_name_.end(), where() << "no record '" << name << "'");
-    const nn::TensorRecord& r = *it->second;
+    const nn::TensorRecord& r = find(name);
     const bool ok = cols == 0 ? r.shape.size() == 1 && (rows < 0 || r.shape[0] == rows)
                               : r.shape.size() == 2 && (rows < 0 || r.shape[0] == rows) && r.shape[1] == cols;
     TL_CHECK(ok, where() << "record '" << name << "' has shape " << nn::shape_text(r.shape));
@@ -52,11 +50,9 @@ class Reader {
 
   // A 2-D grid of heights: NaN marks an empty cell, infinities are refused (by GroundHeight).
   const nn::TensorRecord& grid(const std::string& name) const {
-    auto it = by_name_.find(name);
-    TL_CHECK(it != by_name_.end(), where() << "no record '" << name << "'");
-    TL_CHECK(it->second->shape.size() == 2, where() << "record '" << name << "' has shape "
-                                                    << nn::shape_text(it->second->shape));
-    return *it->second;
+    const nn::TensorRecord& r = find(name);
+    TL_CHECK(r.shape.size() == 2, where() << "record '" << name << "' has shape " << nn::shape_text(r.shape));
+    return r;
   }
 
   // Integral values in [0, bound).
@@ -75,6 +71,11 @@ class Reader {
   std::string where() const { return "prepared map '" + path_ + "': "; }
 
  private:
+  const nn::TensorRecord& find(const std::string& name) const {
+    auto it = by_name_.find(name);
+    TL_CHECK(it != by_name_.end(), where() << "no record '" << name << "'");
+    return *it->second;
+  }
   std::string path_;
   std::map<std::string, const nn::TensorRecord*> by_name_;
 };

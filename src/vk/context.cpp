@@ -460,7 +460,7 @@ void Context::dispatch(const Kernel& kernel, std::span<const Binding> bindings, 
   // The first dispatch of a pipeline alone, timed on the host (everything before it finished).
   const bool time_this = I.options.time_first_dispatches && I.dispatched.insert(&p).second;
   if (time_this) finish();
-  const auto t_first = std::chrono::steady_clock::now();
+  const auto t_first = time_this ? std::chrono::steady_clock::now() : std::chrono::steady_clock::time_point{};
 
   // When timestamps would overflow this batch's query pool, submit it and continue in a new one.
   if (I.profiling && I.current && I.current->recording && I.current->queries_used + 2 > I.query_capacity) I.flush();

@@ -38,18 +38,18 @@ inline std::size_t base_bytes(const Tensor& t, bool texel = false) {
 inline uint32_t off(const Tensor& t) {
   return u32(int64_t((std::size_t(t.offset()) * t.element_bytes() - base_bytes(t)) / t.element_bytes()));
 }
-// The bytes a kernel may touch from the binding's start: through the view's last element (the
-// kernels get contiguous views). Binding exactly this much lets the context refuse a view larger
-// than the device's storage-buffer range instead of binding less than the kernel reads.
-inline std::size_t span_bytes(const Tensor& t, bool texel = false) {
-  if (!t.buffer()) return 0;
+// A storage binding of a view: from its aligned base through its last element (the kernels get
+// contiguous views). Binding exactly this much lets the context refuse a view larger than the
+// device's storage-buffer range instead of binding less than the kernel reads.
+inline vk::Binding storage_binding(const Tensor& t, vk::Access access) {
+  if (!t.buffer()) return {BufferSlice(t.buffer(), 0), 0, access};
+  const std::size_t base = base_bytes(t);
   const std::size_t end = (std::size_t(t.offset()) + std::size_t(std::max<int64_t>(t.numel(), 1))) * t.element_bytes();
-  const std::size_t bytes = std::min(end, t.buffer()->size_bytes()) - base_bytes(t, texel);
-  return texel ? (bytes + 15) / 16 * 16 : bytes;
+  return {BufferSlice(t.buffer(), base), std::min(end, t.buffer()->size_bytes()) - base, access};
 }
-inline vk::Binding rd(const Tensor& t) { return vk::in(BufferSlice(t.buffer(), base_bytes(t)), span_bytes(t)); }
-inline vk::Binding wr(const Tensor& t) { return vk::out(BufferSlice(t.buffer(), base_bytes(t)), span_bytes(t)); }
-inline vk::Binding rw(const Tensor& t) { return vk::inout(BufferSlice(t.buffer(), base_bytes(t)), span_bytes(t)); }
+inline vk::Binding rd(const Tensor& t) { return storage_binding(t, vk::Access::Read); }
+inline vk::Binding wr(const Tensor& t) { return storage_binding(t, vk::Access::Write); }
+inline vk::Binding rw(const Tensor& t) { return storage_binding(t, vk::Access::ReadWrite); }
 // RGBA32F texel binding and the view's offset in 16-byte texels (offset must be a multiple of 4).
 inline vk::Binding texel_rd(const Tensor& t) {
   return vk::texel_in(BufferSlice(t.buffer(), base_bytes(t, true)));
