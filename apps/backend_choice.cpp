@@ -27,6 +27,15 @@ vk::ContextOptions vulkan_options(const ArgParser& parser) {
   return o;
 }
 
+OptionSpec precision_option() {
+  return choice_option("precision",
+                       "storage of the network's weights and activations: fp16 (Vulkan devices with 16-bit "
+                       "storage buffers; fp32 arithmetic), fp32, or auto (fp16 where the device has it)",
+                       "auto", {"auto", "fp32", "fp16"});
+}
+
+model::Precision precision_of(const ArgParser& parser) { return model::precision_from_string(parser.get("precision")); }
+
 std::unique_ptr<Backend> make_backend(const std::string& backend, const vk::ContextOptions& vulkan, int threads) {
   if (backend == "cpu") return std::make_unique<cpu::CpuBackend>(threads);
   if (backend != "vulkan") throw UsageError("--backend expects cpu or vulkan, got '" + backend + "'");

@@ -1,10 +1,12 @@
 #pragma once
-// --backend cpu|vulkan, --device and --device-profile for the commands that run the network.
+// --backend cpu|vulkan, --device, --device-profile and --precision for the commands that run the
+// network.
 #include <memory>
 #include <string>
 
 #include "args.hpp"
 #include "trafficloc/core/backend.hpp"
+#include "trafficloc/model/model_loading.hpp"
 #include "trafficloc/vk/context.hpp"
 
 namespace trafficloc::cli {
@@ -16,6 +18,9 @@ OptionSpec device_option();
 OptionSpec device_profile_option();
 // The Vulkan context options those two give.
 vk::ContextOptions vulkan_options(const ArgParser& parser);
+// --precision auto|fp32|fp16: the network's storage for inference (model::Precision).
+OptionSpec precision_option();
+model::Precision precision_of(const ArgParser& parser);
 
 // backend: "cpu" (Eigen; threads 0 = all cores) or "vulkan" (on the device `vulkan` chooses).
 // Throws UsageError for other names.

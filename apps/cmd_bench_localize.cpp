@@ -68,7 +68,7 @@ BatchedTiles match_tiles_batched(const model::TrafficLocNet& net, const model::E
   }
   const model::PointFeatures pf = net.point_encoder(all);
   const std::vector<float> pe = model::point_positional_encoding(all.groups.centres, c.dim);
-  const Tensor points = add(pf.groups, Tensor::from_host(net.backend(), {b * m, c.dim}, std::span<const float>(pe)));
+  const Tensor points = add(pf.groups, net.host_tensor({b * m, c.dim}, pe));
   std::vector<int32_t> repeat(std::size_t(b * p));
   for (std::size_t i = 0; i < repeat.size(); ++i) repeat[i] = int32_t(int64_t(i) % p);
   const Tensor image = reshape(gather_rows(reshape(enc.tokens, {p, c.dim}), repeat), {b, p, c.dim});
@@ -108,8 +108,8 @@ struct BackendFigures {
   int inliers = 0, matches = 0;
 };
 
-BackendFigures run_backend(const std::string& name, const ArgParser& p, const std::string& model_path,
-                           const BenchScene& sc, int runs) {
+BackendFigures run_backend(const std::string& name, model::Precision precision, const ArgParser& p,
+                           const std::string& model_path, const BenchScene& sc, int runs) {
   BackendFigures f;
   f.backend = name;
   f.rss_reset = reset_peak_rss();
@@ -121,7 +121,8 @@ BackendFigures run_backend(const std::string& name, const ArgParser& p, const st
   be = make_backend(name, vulkan_options(p), p.get_int("threads"));
   f.device = be->name();
   mark("backend");
-  const auto net = model::load_model(*be, model_path);
+  const auto net = model::load_model(*be, model_path, precision);
+  if (net->storage() == tensor::DType::F16) f.backend += " fp16";
   be->finish();
   mark("model weights");
   std::vector<double> prep, img, tiles, pose, total;
@@ -162,7 +163,8 @@ BackendFigures run_backend(const std::string& name, const ArgParser& p, const st
   const localize::PreparedMap map = localize::prepare_map(net->config, sc.map);
   const model::ImageWindow w = model::network_window(sc.image.width, sc.image.height, net->config);
   const model::EncodedImage enc = net->encode_image(model::image_tensor(
-      *be, crop_resize(sc.image, w.x0, w.y0, w.w, w.h, net->config.image_width, net->config.image_height)));
+      *be, crop_resize(sc.image, w.x0, w.y0, w.w, w.h, net->config.image_width, net->config.image_height),
+      net->storage()));
   be->finish();
   const double n = double(map.inputs.size());
   std::vector<double> net_tile, net_batched;
@@ -210,6 +212,10 @@ int run_bench_localize(const Args& args) {
       {choice_option("backend", "cpu, vulkan or both", "both", {"cpu", "vulkan", "both"}),
        device_option(),
        device_profile_option(),
+       choice_option("precision",
+                     "storage of the network on Vulkan: auto (fp16 where the device has 16-bit storage), fp32, "
+                     "fp16, or both (Vulkan twice, fp32 then fp16)",
+                     "auto", {"auto", "fp32", "fp16", "both"}),
        threads_option(),
        {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
        integer_option("runs", "timed runs after the warm-up (median reported)", "3", 1),
@@ -235,10 +241,24 @@ int run_bench_localize(const Args& args) {
   }
 
   std::vector<BackendFigures> figures;
-  for (const std::string& b : backends) figures.push_back(run_backend(b, p, model_path, sc, runs));
+  const bool both = p.get("precision") == "both";
+  for (const std::string& b : backends) {
+    if (b == "vulkan" && both) {
+      figures.push_back(run_backend(b, model::Precision::fp32, p, model_path, sc, runs));
+      figures.push_back(run_backend(b, model::Precision::fp16, p, model_path, sc, runs));
+    } else {
+      const model::Precision precision = b == "cpu" || both ? model::Precision::automatic : precision_of(p);
+      figures.push_back(run_backend(b, precision, p, model_path, sc, runs));
+    }
+  }
+  // The ratios compare the CPU with the first Vulkan run (fp32 with --precision both).
   const BackendFigures* cpu_f = nullptr;
   const BackendFigures* vk_f = nullptr;
-  for (const auto& f : figures) (f.backend == "cpu" ? cpu_f : vk_f) = &f;
+  for (const auto& f : figures)
+    if (f.backend == "cpu")
+      cpu_f = &f;
+    else if (!vk_f)
+      vk_f = &f;
   const double ratio = cpu_f && vk_f ? vk_f->total_ms / cpu_f->total_ms : 0;
   double peak_mb = 0;
   for (const auto& f : figures) peak_mb = std::max({peak_mb, f.peak_rss_mb, f.vulkan_mb});

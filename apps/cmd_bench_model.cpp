@@ -87,7 +87,7 @@ StageFigures forward_stages(Backend& be, const BenchNet& b, const model::ModelCo
   StageFigures f;
   double t0 = now_ms();
   FlopCount image_flops;
-  const model::EncodedImage e = b.net.encode_image(model::image_tensor(be, b.sample.image));
+  const model::EncodedImage e = b.net.encode_image(model::image_tensor(be, b.sample.image, b.net.storage()));
   be.finish();
   f.ms[0] = now_ms() - t0, f.gflop[0] = image_flops.gflop();
   between(0);

@@ -68,6 +68,7 @@ int run_demo(const Args& args) {
        choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
        device_option(),
        device_profile_option(),
+       precision_option(),
        threads_option(),
        flag_option("force", "write into an existing --out folder that this command did not make")});
   if (!p.parse(args)) return 0;
@@ -95,7 +96,7 @@ int run_demo(const Args& args) {
   // The model first: a missing or broken model file should fail before minutes of generation.
   auto backend = make_backend(p.get("backend"), vulkan_options(p), threads);
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
-  const auto net = model::load_model(*backend, model_path);
+  const auto net = model::load_model(*backend, model_path, precision_of(p));
 
   fs::create_directories(out);
   std::ofstream(out / kMarker) << nlohmann::json{{"style", style}, {"seed", seed}}.dump() << "\n";

@@ -54,6 +54,7 @@ int run_eval(const Args& args) {
            choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
            device_option(),
            device_profile_option(),
+           precision_option(),
            threads_option(),
            flag_option("quiet", "no progress lines")},
           localize_option_specs()));
@@ -86,7 +87,7 @@ int run_eval(const Args& args) {
   }
   auto backend = make_backend(p.get("backend"), vulkan_options(p), p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
-  const auto net = model::load_model(*backend, model_path);
+  const auto net = model::load_model(*backend, model_path, precision_of(p));
   std::vector<localize::EvalResult> results;
   std::vector<SplitSummary> summaries;
   const bool quiet = p.has("quiet");

@@ -93,7 +93,7 @@ int run_eval_matches(const Args& args) {
                                                                     rec.images[i].T_cam_world, map, *tile, so, 1);
         if (s.visible.empty()) continue;
         NoGradGuard ng;
-        const model::EncodedImage e = net->encode_image(model::image_tensor(*backend, s.image));
+        const model::EncodedImage e = net->encode_image(model::image_tensor(*backend, s.image, net->storage()));
         const model::TileOutput t = net->match_tile(e, s.tile, true);
         const std::vector<float> logit = t.frustum_logits.to_host(), sim = t.similarity.to_host(), att = t.logits_p2i.to_host();
         for (std::size_t g = 0; g < logit.size(); ++g) {

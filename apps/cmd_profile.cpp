@@ -28,6 +28,7 @@ int run_profile(const Args& args) {
        {"model", "model file (default: the shipped model)", true, ""},
        device_option(),
        device_profile_option(),
+       precision_option(),
        threads_option(),
        {"trace", "write a Chrome trace (Perfetto, chrome://tracing) of the profiled run", true, ""},
        flag_option("no-cpu", "skip the CPU backend comparison")});
@@ -45,7 +46,7 @@ int run_profile(const Args& args) {
   vo = vulkan_options(p);
   vo.profiling = true;
   vk::VulkanBackend gpu(vo);
-  const auto net = model::load_model(gpu, model_path);
+  const auto net = model::load_model(gpu, model_path, precision_of(p));
   const localize::PreparedMap prepared = localize::prepare_map(net->config, map);
   localize::localize(*net, image, K, prepared);  // warm-up: pipelines and (lavapipe) JIT
   gpu.context().profiler().reset();

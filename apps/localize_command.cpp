@@ -39,6 +39,7 @@ int run_localize_command(const std::vector<std::string>& args, const LocalizeCom
                     choice_option("backend", "cpu or vulkan", "cpu", {"cpu", "vulkan"}),
                     device_option(),
                     device_profile_option(),
+                    precision_option(),
                     threads_option(),
                     {"json", "write the result as JSON to this file", true, ""},
                     {"overlay", "write a picture (map projected with the pose, matches) to this PNG", true, ""},
@@ -72,7 +73,7 @@ int run_localize_command(const std::vector<std::string>& args, const LocalizeCom
   if (K) localize::check_intrinsics(*K, image.width, image.height);  // before the slow steps
   auto backend = make_backend(p.get("backend"), vulkan_options(p), p.get_int("threads"));
   const std::string model_path = p.get("model").empty() ? model::default_model_path() : p.get("model");
-  const auto net = model::load_model(*backend, model_path);
+  const auto net = model::load_model(*backend, model_path, precision_of(p));
   // A prepared map holds the tiles ready for the network; a point cloud is cut and sampled here.
   PointCloud map;
   localize::PreparedMap prepared;

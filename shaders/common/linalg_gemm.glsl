@@ -13,6 +13,7 @@
 // run along N and lane l owns texel columns base + l + LANES*j, so the A addresses are the same
 // for every lane (llvmpipe keeps them scalar) and each j reads LANES consecutive B texels.
 #extension GL_EXT_control_flow_attributes : enable
+#include "storage_precision.glsl"
 #include "nn_activation.glsl"
 
 layout(local_size_x_id = 0, local_size_y = 1, local_size_z = 1) in;
@@ -28,8 +29,8 @@ layout(constant_id = 5) const int ACT = 0;         // 0 none, 1 ReLU, 2 GELU (ta
 layout(constant_id = 6) const int BIAS_MODE = 0;   // 0 none, 1 per row, 2 per column
 layout(constant_id = 7) const bool ACCUMULATE = false;  // beta != 0: C is read
 
-layout(set = 0, binding = 2) buffer COut { float C[]; };
-layout(set = 0, binding = 3) readonly buffer BiasIn { float bias[]; };
+layout(set = 0, binding = 2) buffer COut { REAL C[]; };
+layout(set = 0, binding = 3) readonly buffer BiasIn { REAL bias[]; };
 
 layout(push_constant) uniform Params {
   int M, N, K4, N4;
@@ -103,10 +104,10 @@ void main() {
         if (n >= p.N) break;
         const int idx = c_base + m * p.ldc + n;
         float v = p.alpha * acc[i][j][c];
-        if (ACCUMULATE) v += p.beta * C[idx];
-        if (BIAS_MODE == 1) v += bias[bias_base + m];
-        else if (BIAS_MODE == 2) v += bias[bias_base + n];
-        C[idx] = activate(v);
+        if (ACCUMULATE) v += p.beta * LOAD(C[idx]);
+        if (BIAS_MODE == 1) v += LOAD(bias[bias_base + m]);
+        else if (BIAS_MODE == 2) v += LOAD(bias[bias_base + n]);
+        C[idx] = STORE(activate(v));
       }
     }
   }

@@ -1,11 +1,11 @@
 // Shared by the nn/, match/ and optim/ kernels.
-// Storage precision: every kernel reads and writes REAL through these macros, so an fp16
-// storage variant (on devices with storageBuffer16BitAccess) changes only this file.
+// Storage precision: every kernel reads and writes its real buffers as REAL (REAL4 for vec4
+// loads) through LOAD / STORE, and computes in fp32. The build compiles each shader a second
+// time with TL_FP16 (registry name "<name>.f16"), where REAL is float16_t: fp16 storage on
+// devices with storageBuffer16BitAccess, without needing fp16 arithmetic (shaderFloat16).
 #ifndef NN_COMMON_GLSL
 #define NN_COMMON_GLSL
-#define REAL float
-#define LOAD(v) float(v)
-#define STORE(v) REAL(v)
+#include "storage_precision.glsl"
 
 // The specialization constant that carries the workgroup size the runtime chose for kernels
 // declaring layout(local_size_x_id = TL_LOCAL_SIZE_X_ID) in; (vk::kLocalSizeXConstantId).

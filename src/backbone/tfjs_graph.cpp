@@ -8,19 +8,11 @@
 #include <nlohmann/json.hpp>
 
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/core/half.hpp"
 
 namespace trafficloc::backbone {
 
 using nlohmann::json;
-
-float half_to_float(uint16_t h) {
-  const uint32_t exp = (h >> 10) & 0x1fu, mant = h & 0x3ffu;
-  float v;
-  if (exp == 0) v = std::ldexp(float(mant), -24);
-  else if (exp == 31) v = mant ? std::numeric_limits<float>::quiet_NaN() : std::numeric_limits<float>::infinity();
-  else v = std::ldexp(float(mant | 0x400u), int(exp) - 25);
-  return (h & 0x8000u) ? -v : v;
-}
 
 namespace {
 

@@ -1,1 +1,1 @@
-trafficloc_add_module(core SOURCES gemm.cpp)
+trafficloc_add_module(core SOURCES gemm.cpp half.cpp)

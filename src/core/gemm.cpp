@@ -40,10 +40,13 @@ void check_gemm_operands(const GemmDesc& d, const BufferSlice& a, const BufferSl
   d.validate();
   TL_CHECK(a && b && c, "gemm: A, B and C must be given");
   TL_CHECK(d.bias == BiasMode::None || bias, "gemm: a bias mode is set but no bias buffer given");
-  auto fits = [](const BufferSlice& s, int64_t elems, const char* what) {
-    TL_CHECK(s.offset % 4 == 0, "gemm: operand " << what << " offset " << s.offset << " is not float-aligned");
-    TL_CHECK(s.offset + std::size_t(elems) * 4 <= s.buffer->size_bytes(),
-             "gemm: operand " << what << " needs " << elems << " floats past offset " << s.offset
+  TL_CHECK(!d.fp16_storage || a.buffer->backend().supports_f16_storage(),
+           "gemm: fp16 operands on a backend without fp16 storage (" << a.buffer->backend().name() << ")");
+  const std::size_t e = d.element_bytes();
+  auto fits = [e](const BufferSlice& s, int64_t elems, const char* what) {
+    TL_CHECK(s.offset % e == 0, "gemm: operand " << what << " offset " << s.offset << " is not element-aligned");
+    TL_CHECK(s.offset + std::size_t(elems) * e <= s.buffer->size_bytes(),
+             "gemm: operand " << what << " needs " << elems << " elements past offset " << s.offset
                               << " but its buffer has " << s.buffer->size_bytes() << " bytes");
   };
   fits(a, d.a_extent(), "A");

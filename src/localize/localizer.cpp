@@ -167,7 +167,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
 
   Localization out;
   auto t0 = std::chrono::steady_clock::now();
-  const model::EncodedImage enc = net.encode_image(model::image_tensor(be, net_image));
+  const model::EncodedImage enc = net.encode_image(model::image_tensor(be, net_image, net.storage()));
   be.finish();
   out.times.image_encoder_ms = ms_since(t0);
   if (o.after_stage) o.after_stage("image encoder");

@@ -10,7 +10,38 @@
 
 namespace trafficloc::model {
 
-std::unique_ptr<TrafficLocNet> load_model(Backend& backend, const std::string& path) {
+Precision precision_from_string(const std::string& name) {
+  if (name == "auto") return Precision::automatic;
+  if (name == "fp32") return Precision::fp32;
+  if (name == "fp16") return Precision::fp16;
+  throw Error("precision must be auto, fp32 or fp16, not '" + name + "'");
+}
+
+const char* to_string(Precision p) {
+  switch (p) {
+    case Precision::automatic:
+      return "auto";
+    case Precision::fp32:
+      return "fp32";
+    case Precision::fp16:
+      return "fp16";
+  }
+  return "?";
+}
+
+tensor::DType inference_storage(const Backend& backend, Precision precision) {
+  if (precision == Precision::fp16)
+    TL_CHECK(backend.supports_f16_storage(),
+             "precision fp16: " << backend.name()
+                                << " has no fp16 storage (a Vulkan device with 16-bit storage "
+                                   "buffers is needed; use --precision fp32 or auto)");
+  const bool f16 =
+      precision == Precision::fp16 || (precision == Precision::automatic && backend.supports_f16_storage());
+  return f16 ? tensor::DType::F16 : tensor::DType::F32;
+}
+
+std::unique_ptr<TrafficLocNet> load_model(Backend& backend, const std::string& path, Precision precision) {
+  const tensor::DType storage = inference_storage(backend, precision);
   const nn::ModelFileContents file = nn::read_model_file(path);
   TL_CHECK(file.kind == "weights" || file.kind == "checkpoint",
            path << ": a model file of kind '" << file.kind << "', expected weights");
@@ -48,6 +79,7 @@ std::unique_ptr<TrafficLocNet> load_model(Backend& backend, const std::string& p
     throw Error(path + ": " + e.what());
   }
   net->train(false);
+  net->set_storage(storage);
   return net;
 }
 

@@ -35,7 +35,6 @@ PointFeatures PointEncoder::operator()(const TileInput& tile) const {
   const auto& g = tile.groups;
   const std::size_t n = tile.points.size(), m = g.centres.size();
   TL_CHECK(n > 0 && m > 0 && g.groups.group_of_point.size() == n, "point encoder: tile has no points or groups");
-  Backend& be = backend();
   // Host-built inputs: each point's position and its offset to its centre.
   std::vector<float> in(n * 6);
   for (std::size_t i = 0; i < n; ++i) {
@@ -49,12 +48,12 @@ PointFeatures PointEncoder::operator()(const TileInput& tile) const {
   std::vector<float> centres(m * 3);
   for (std::size_t j = 0; j < m; ++j)
     for (int a = 0; a < 3; ++a) centres[j * 3 + a] = g.centres[j][a];
-  const Tensor x = Tensor::from_host(be, {int64_t(n), 6}, std::span<const float>(in));
+  const Tensor x = host_tensor({int64_t(n), 6}, in);
   PointFeatures out;
   out.points = point2(point1(x, Activation::ReLU), Activation::ReLU);
   std::vector<int32_t> group_of_point(g.groups.group_of_point.begin(), g.groups.group_of_point.end());
   const Tensor pooled = scatter_rows(out.points, group_of_point, int64_t(m), ScatterMode::Max);
-  const Tensor c = Tensor::from_host(be, {int64_t(m), 3}, std::span<const float>(centres));
+  const Tensor c = host_tensor({int64_t(m), 3}, centres);
   Tensor h = group_norm(add(group_in(pooled), centre_in(c)));
   if (!local.empty()) {
     TL_CHECK(g.k >= std::size_t(config.knn) && g.centre_knn.size() == m * g.k,
@@ -70,7 +69,7 @@ PointFeatures PointEncoder::operator()(const TileInput& tile) const {
         const Eigen::Vector3f d = g.centres[other] - g.centres[j];
         for (int a = 0; a < 3; ++a) rel[(j * k + e) * 3 + a] = 4.f * d[a];
       }
-    const Tensor relative = Tensor::from_host(be, {int64_t(m * k), 3}, std::span<const float>(rel));
+    const Tensor relative = host_tensor({int64_t(m * k), 3}, rel);
     for (const auto& layer : local) h = (*layer)(h, nb, self, relative);
   }
   out.groups = h;

@@ -42,7 +42,7 @@ TileOutput TrafficLocNet::match_tile(const EncodedImage& image, const TileInput&
   const PointFeatures pf = point_encoder(tile);
   const int64_t m = pf.groups.dim(0);
   const std::vector<float> pe = point_positional_encoding(tile.groups.centres, config.dim);
-  const Tensor points = add(pf.groups, Tensor::from_host(backend(), {m, config.dim}, std::span<const float>(pe)));
+  const Tensor points = add(pf.groups, host_tensor({m, config.dim}, pe));
   const FusedFeatures fused = fusion(image.tokens, reshape(points, {1, m, config.dim}), want_logits);
   const Tensor pts = reshape(fused.points, {m, config.dim});
   const Tensor img = reshape(fused.image, {config.patches(), config.dim});
@@ -82,14 +82,14 @@ Tensor TrafficLocNet::fine_logits(const EncodedImage& image, const TileOutput& t
   return scale(reshape(transpose(dots, 0, 1), {k, w, w}), 1.f / config.fine_temperature);
 }
 
-Tensor image_tensor(Backend& backend, const RgbImage& image) {
+Tensor image_tensor(Backend& backend, const RgbImage& image, tensor::DType dtype) {
   const int h = image.height, w = image.width;
   std::vector<float> v(std::size_t(3) * h * w);
   for (int c = 0; c < 3; ++c)
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)
         v[(std::size_t(c) * h + y) * w + x] = image.at(x, y)[c];
-  return Tensor::from_host(backend, {1, 3, h, w}, std::span<const float>(v));
+  return Tensor::from_host_as(backend, {1, 3, h, w}, std::span<const float>(v), dtype);
 }
 
 }  // namespace trafficloc::model

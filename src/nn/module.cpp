@@ -98,6 +98,26 @@ void Module::train(bool on) {
   for (auto& [name, m] : children_) m->train(on);
 }
 
+void Module::set_storage(tensor::DType dtype) {
+  TL_CHECK(dtype == tensor::DType::F32 || dtype == tensor::DType::F16,
+           "module '" << path_ << "': storage must be f32 or f16, not " << tensor::to_string(dtype));
+  if (dtype != tensor::DType::F32) set_frozen(true);
+  for (const std::vector<Named>& list : {named_parameters(), named_buffers()})
+    for (const Named& n : list)
+      if (n.tensor->defined() && n.tensor->dtype() != dtype && n.tensor->dtype() != tensor::DType::I32)
+        *n.tensor = n.tensor->to(*backend_, dtype);
+  set_storage_flag(dtype);
+}
+
+void Module::set_storage_flag(tensor::DType dtype) {
+  storage_ = dtype;
+  for (auto& [name, m] : children_) m->set_storage_flag(dtype);
+}
+
+Tensor Module::host_tensor(Shape shape, std::span<const float> values) const {
+  return Tensor::from_host_as(*backend_, std::move(shape), values, storage_);
+}
+
 void Module::set_frozen(bool frozen) {
   for (const Named& p : named_parameters()) {
     if (frozen) *p.tensor = p.tensor->detach();

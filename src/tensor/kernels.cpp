@@ -29,9 +29,10 @@ void gemm(const GemmDesc& desc, const Tensor& a, const Tensor& b, const Tensor& 
     cpu::gemm_f64(desc, a, b, c, desc.bias != BiasMode::None ? bias : Tensor());
     return;
   }
-  TL_CHECK(a.dtype() == DType::F32, "gemm: wants real tensors");
-  a.backend().gemm(desc, a.slice(), b.slice(), c.slice(),
-                   desc.bias != BiasMode::None ? bias.slice() : BufferSlice());
+  TL_CHECK(a.dtype() == DType::F32 || a.dtype() == DType::F16, "gemm: wants real tensors");
+  GemmDesc d = desc;
+  d.fp16_storage = a.dtype() == DType::F16;
+  a.backend().gemm(d, a.slice(), b.slice(), c.slice(), desc.bias != BiasMode::None ? bias.slice() : BufferSlice());
 }
 
 // The defaults of the optional kernels: no fused version, the op runs its general form.
@@ -64,7 +65,7 @@ void check_same_backend(const Tensor& a, const Tensor& b, const char* op) {
 
 void check_real(const Tensor& t, const char* op) {
   TL_CHECK(t.defined(), op << ": undefined tensor");
-  TL_CHECK(t.dtype() != DType::I32, op << ": wants a real (f32/f64) tensor");
+  TL_CHECK(t.dtype() != DType::I32, op << ": wants a real (f32/f64/f16) tensor");
 }
 
 }  // namespace trafficloc::tensor::detail

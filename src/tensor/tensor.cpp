@@ -6,18 +6,21 @@
 
 #include "kernels.hpp"
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/core/half.hpp"
 #include "trafficloc/tensor/arena.hpp"
 #include "trafficloc/tensor/autograd.hpp"
 
 namespace trafficloc::tensor {
 
-std::size_t element_size(DType d) { return d == DType::F64 ? 8 : 4; }
+std::size_t element_size(DType d) { return d == DType::F64 ? 8 : d == DType::F16 ? 2 : 4; }
 
 const char* to_string(DType d) {
   switch (d) {
     case DType::F32: return "f32";
     case DType::F64: return "f64";
     case DType::I32: return "i32";
+    case DType::F16:
+      return "f16";
   }
   return "?";
 }
@@ -40,14 +43,22 @@ namespace {
 void check_shape(const Shape& shape) {
   for (int64_t d : shape) TL_CHECK(d >= 0, "tensor: negative dimension in shape " << to_string(shape));
 }
+
+void check_storage(const Backend& backend, DType dtype) {
+  TL_CHECK(dtype != DType::F64 || backend.kind() == BackendKind::CPU,
+           "tensor: f64 storage exists on the CPU backend only");
+  TL_CHECK(dtype != DType::F16 || backend.supports_f16_storage(),
+           "tensor: f16 storage needs a Vulkan device with 16-bit storage buffers (storageBuffer16BitAccess), "
+           "not "
+               << backend.name());
+}
 }  // namespace
 
 // Uploads go to fresh buffers, not the arena: a recycled buffer may still be read by queued
 // work, and writing it from the host would have to wait for that work.
 Tensor Tensor::empty_for_upload(Backend& backend, Shape shape, DType dtype) {
   check_shape(shape);
-  TL_CHECK(dtype != DType::F64 || backend.kind() == BackendKind::CPU,
-           "tensor: f64 storage exists on the CPU backend only");
+  check_storage(backend, dtype);
   Tensor t;
   t.shape_ = std::move(shape);
   t.dtype_ = dtype;
@@ -57,8 +68,7 @@ Tensor Tensor::empty_for_upload(Backend& backend, Shape shape, DType dtype) {
 
 Tensor Tensor::empty(Backend& backend, Shape shape, DType dtype) {
   check_shape(shape);
-  TL_CHECK(dtype != DType::F64 || backend.kind() == BackendKind::CPU,
-           "tensor: f64 storage exists on the CPU backend only");
+  check_storage(backend, dtype);
   Tensor t;
   t.shape_ = std::move(shape);
   t.dtype_ = dtype;
@@ -104,9 +114,24 @@ Tensor Tensor::from_host(Backend& backend, Shape shape, std::span<const int32_t>
 Tensor Tensor::from_host_as(Backend& backend, Shape shape, std::span<const double> values,
                             DType dtype) {
   if (dtype == DType::F64) return from_host(backend, std::move(shape), values);
-  TL_CHECK(dtype == DType::F32, "tensor: from_host_as wants a real dtype");
   std::vector<float> f(values.begin(), values.end());
-  return from_host(backend, std::move(shape), std::span<const float>(f));
+  return from_host_as(backend, std::move(shape), std::span<const float>(f), dtype);
+}
+
+Tensor Tensor::from_host_as(Backend& backend, Shape shape, std::span<const float> values, DType dtype) {
+  if (dtype == DType::F32) return from_host(backend, std::move(shape), values);
+  if (dtype == DType::F64) {
+    std::vector<double> d(values.begin(), values.end());
+    return from_host(backend, std::move(shape), std::span<const double>(d));
+  }
+  TL_CHECK(dtype == DType::F16, "tensor: from_host_as wants a real dtype, not " << to_string(dtype));
+  Tensor t = empty_for_upload(backend, std::move(shape), DType::F16);
+  TL_CHECK(static_cast<int64_t>(values.size()) == t.numel(),
+           "tensor: " << values.size() << " values for shape " << to_string(t.shape_));
+  std::vector<std::uint16_t> halves(values.size());
+  floats_to_halves(values, halves);
+  if (!values.empty()) backend.upload(t.slice(), halves.data(), t.bytes());
+  return t;
 }
 
 std::vector<float> Tensor::to_host() const {
@@ -115,15 +140,21 @@ std::vector<float> Tensor::to_host() const {
     std::vector<double> d = to_host_f64();
     return std::vector<float>(d.begin(), d.end());
   }
-  TL_CHECK(dtype_ == DType::F32, "tensor: to_host on an " << to_string(dtype_) << " tensor");
   std::vector<float> out(static_cast<std::size_t>(numel()));
+  if (dtype_ == DType::F16) {
+    std::vector<std::uint16_t> halves(out.size());
+    if (!out.empty()) backend().download(slice(), halves.data(), bytes());
+    halves_to_floats(halves, out);
+    return out;
+  }
+  TL_CHECK(dtype_ == DType::F32, "tensor: to_host on an " << to_string(dtype_) << " tensor");
   if (!out.empty()) backend().download(slice(), out.data(), bytes());
   return out;
 }
 
 std::vector<double> Tensor::to_host_f64() const {
   TL_CHECK(defined(), "tensor: to_host_f64 on an undefined tensor");
-  if (dtype_ == DType::F32) {
+  if (dtype_ == DType::F32 || dtype_ == DType::F16) {
     std::vector<float> f = to_host();
     return std::vector<double>(f.begin(), f.end());
   }
@@ -147,8 +178,12 @@ Tensor Tensor::to(Backend& target, DType dtype) const {
     std::vector<int32_t> v = to_host_i32();
     return from_host(target, shape_, std::span<const int32_t>(v));
   }
-  std::vector<double> v = to_host_f64();
-  return from_host_as(target, shape_, v, dtype);
+  if (dtype_ == DType::F64 || dtype == DType::F64) {
+    std::vector<double> v = to_host_f64();
+    return from_host_as(target, shape_, v, dtype);
+  }
+  std::vector<float> v = to_host();
+  return from_host_as(target, shape_, std::span<const float>(v), dtype);
 }
 
 int64_t Tensor::dim(int axis) const {
@@ -203,6 +238,7 @@ Tensor& Tensor::requires_grad_(bool on) {
   TL_CHECK(defined(), "tensor: requires_grad_ on an undefined tensor");
   if (on) {
     TL_CHECK(dtype_ != DType::I32, "tensor: an i32 tensor cannot require gradients");
+    TL_CHECK(dtype_ != DType::F16, "tensor: an f16 tensor cannot require gradients (fp16 storage is for inference)");
     if (!meta_) meta_ = std::make_shared<AutogradMeta>();
   } else {
     meta_.reset();

@@ -31,7 +31,7 @@ StepLosses train_step(const model::TrafficLocNet& net, const TrainingSample& s, 
   const model::ModelConfig& c = net.config;
   Backend& be = net.backend();
   StepLosses out;
-  const model::EncodedImage enc = net.encode_image(model::image_tensor(be, s.image));
+  const model::EncodedImage enc = net.encode_image(model::image_tensor(be, s.image, net.storage()));
   const model::TileOutput t = net.match_tile(enc, s.tile, sw.gal);
   const int m = int(s.centres_tile.size()), p = c.patches();
   std::vector<std::pair<Tensor, Tensor>> seeds;

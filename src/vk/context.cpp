@@ -81,8 +81,15 @@ Context::Impl::Impl(const ContextOptions& opts) : options(opts) {
   qi.queueFamilyIndex = queue_family;
   qi.queueCount = 1;
   qi.pQueuePriorities = &priority;
+  // 16-bit storage buffers (fp16 tensors) where the device, under its profile, offers them; a
+  // profile that turns them off leaves the feature disabled, so the validation layer would
+  // report any fp16 shader dispatched anyway.
+  VkPhysicalDeviceVulkan11Features f11{};
+  f11.sType = VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_1_FEATURES;
+  f11.storageBuffer16BitAccess = info.storage_buffer_16bit ? VK_TRUE : VK_FALSE;
   VkDeviceCreateInfo di{};
   di.sType = VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO;
+  di.pNext = &f11;
   di.queueCreateInfoCount = 1;
   di.pQueueCreateInfos = &qi;
   TL_VK(api().vkCreateDevice(physical, &di, nullptr, &device), "vkCreateDevice");
@@ -499,7 +506,9 @@ void Context::dispatch(const Kernel& kernel, std::span<const Binding> bindings, 
       buffer_infos[i] = {db.vk_buffer(), db.block_offset() + bd.slice.offset, range};
       writes[i].pBufferInfo = &buffer_infos[i];
     } else {
-      const std::size_t texel = bd.as == BindAs::UniformTexelRGBA32F ? 16 : 4;
+      const std::size_t texel = bd.as == BindAs::UniformTexelRGBA32F   ? 16
+                                : bd.as == BindAs::UniformTexelRGBA16F ? 8
+                                                                       : 4;
       TL_CHECK(bd.slice.offset % std::max<uint64_t>(1, I.info.min_texel_buffer_offset_alignment) == 0,
                "vulkan dispatch " << kernel.name << ": texel binding " << i << " offset is not aligned");
       if (bd.range && range / texel > I.info.max_texel_buffer_elements)
@@ -508,7 +517,10 @@ void Context::dispatch(const Kernel& kernel, std::span<const Binding> bindings, 
                           std::to_string(I.info.max_texel_buffer_elements) + profile_note(I.info));
       range = std::min<std::size_t>(range / texel, I.info.max_texel_buffer_elements) * texel;
       TL_CHECK(range > 0, "vulkan dispatch " << kernel.name << ": texel binding " << i << " is smaller than a texel");
-      views[i] = db.view(texel == 16 ? VK_FORMAT_R32G32B32A32_SFLOAT : VK_FORMAT_R32_SFLOAT, bd.slice.offset, range);
+      const VkFormat format = bd.as == BindAs::UniformTexelRGBA32F   ? VK_FORMAT_R32G32B32A32_SFLOAT
+                              : bd.as == BindAs::UniformTexelRGBA16F ? VK_FORMAT_R16G16B16A16_SFLOAT
+                                                                     : VK_FORMAT_R32_SFLOAT;
+      views[i] = db.view(format, bd.slice.offset, range);
       writes[i].pTexelBufferView = &views[i];
     }
     const std::size_t begin = db.block_offset() + bd.slice.offset;

@@ -75,15 +75,18 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
   if (d.M == 0 || d.N == 0) return;
 
   Context& ctx = *context_;
+  // fp16 storage: every operand and C in halves, texels of 4 halves, the ".f16" shader builds.
+  const std::size_t elem = d.element_bytes(), texel_bytes = 4 * elem;
+  const std::string variant = d.fp16_storage ? ".f16" : "";
   const int64_t K4 = ceil_div(d.K, 4), N4 = ceil_div(d.N, 4);
   const std::size_t align = std::max<std::size_t>(
       {ctx.device().min_storage_buffer_offset_alignment, ctx.device().min_texel_buffer_offset_alignment, 16});
 
-  // Rebases a slice to an aligned offset; returns the remainder in floats.
-  auto rebase = [&](const BufferSlice& s, int64_t& rem_floats) {
+  // Rebases a slice to an aligned offset; returns the remainder in elements.
+  auto rebase = [&](const BufferSlice& s, int64_t& rem_elements) {
     BufferSlice r = s;
     r.offset = s.offset / align * align;
-    rem_floats = int64_t(s.offset - r.offset) / 4;
+    rem_elements = int64_t((s.offset - r.offset) / elem);
     return r;
   };
 
@@ -91,7 +94,7 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
                   int64_t row_stride, int64_t col_stride, int64_t batch_stride) {
     Operand op;
     const int64_t per_batch4 = rows_out * cols4_out;
-    op.keep = allocate(std::size_t(per_batch4 * d.batch) * 16);
+    op.keep = allocate(std::size_t(per_batch4 * d.batch) * texel_bytes);
     op.slice = BufferSlice(op.keep);
     op.ld4 = int32_t(cols4_out);
     op.stride4 = int32_t(per_batch4);
@@ -100,7 +103,7 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
     PackPush pp{int32_t(rows_out), int32_t(cols4_out), int32_t(rows_in), int32_t(cols_in), int32_t(row_stride),
                 int32_t(col_stride), int32_t(rem), int32_t(batch_stride), int32_t(per_batch4)};
     const int64_t groups = std::min<int64_t>(ceil_div(per_batch4, 64), int64_t(ctx.device().max_workgroup_count[0]));
-    ctx.dispatch({"linalg/gemm_pack"}, {in(base), out(op.slice)}, pp, uint32_t(groups), uint32_t(d.batch));
+    ctx.dispatch({"linalg/gemm_pack" + variant}, {in(base), out(op.slice)}, pp, uint32_t(groups), uint32_t(d.batch));
     return op;
   };
 
@@ -129,10 +132,11 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
   // The bindings reach from their aligned offsets through the last element read or written;
   // a device whose storage-buffer range is shorter cannot run this GEMM in one dispatch.
   auto packed_bytes = [&](const Operand& op, int64_t rows) {
-    return uint64_t(16) * uint64_t(op.offset4 + (d.batch - 1) * int64_t(op.stride4) + rows * op.ld4);
+    return uint64_t(texel_bytes) * uint64_t(op.offset4 + (d.batch - 1) * int64_t(op.stride4) + rows * op.ld4);
   };
   const uint64_t range = ctx.device().max_storage_buffer_range;
-  const uint64_t need = std::max({packed_bytes(A, d.M), packed_bytes(B, 4 * K4), uint64_t(4 * (c_rem + d.c_extent()))});
+  const uint64_t need =
+      std::max({packed_bytes(A, d.M), packed_bytes(B, 4 * K4), uint64_t(elem * (c_rem + d.c_extent()))});
   if (need > range)
     throw VulkanError("gemm " + std::to_string(d.M) + "x" + std::to_string(d.N) + "x" + std::to_string(d.K) +
                       ": an operand spans " + std::to_string(need >> 20) +
@@ -150,7 +154,9 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
     A.slice = B.slice = BufferSlice(scratch_);
   }
   const bool texel = gemm_variant() == GemmVariant::Texel;
-  const BindAs as = texel ? BindAs::UniformTexelRGBA32F : BindAs::StorageBuffer;
+  const BindAs as = !texel           ? BindAs::StorageBuffer
+                    : d.fp16_storage ? BindAs::UniformTexelRGBA16F
+                                     : BindAs::UniformTexelRGBA32F;
   const Tile tile = gemm_tile();
   const Binding bindings[] = {
       {A.slice, 0, Access::Read, as},
@@ -158,7 +164,7 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
       {c_base, 0, d.beta != 0.f ? Access::ReadWrite : Access::Write, BindAs::StorageBuffer},
       {bias_base, 0, Access::Read, BindAs::StorageBuffer},
   };
-  const Kernel kernel{texel ? "linalg/gemm_texel" : "linalg/gemm_storage",
+  const Kernel kernel{(texel ? "linalg/gemm_texel" : "linalg/gemm_storage") + variant,
                       {tile.lanes, tile.tm, tile.tn4, tile.ku, std::bit_cast<uint32_t>(d.act_scale), uint32_t(d.act),
                        uint32_t(d.bias), d.beta != 0.f ? 1u : 0u}};
   const uint32_t gx = uint32_t(ceil_div(N4, tile.lanes * tile.tn4)), gy = uint32_t(ceil_div(d.M, tile.tm));

@@ -18,6 +18,7 @@ VkDescriptorType descriptor_type(BindAs as) {
   switch (as) {
     case BindAs::StorageBuffer: return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     case BindAs::UniformTexelRGBA32F:
+    case BindAs::UniformTexelRGBA16F:
     case BindAs::UniformTexelR32F: return VK_DESCRIPTOR_TYPE_UNIFORM_TEXEL_BUFFER;
   }
   return VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;

@@ -45,8 +45,8 @@ TEST(GuidedMatching, RecoversAKnownPoseFromADegradedOne) {
   const model::ImageWindow win = model::network_window(image.width, image.height, c);
   const NetworkCrop crop{double(win.x0), double(win.y0), double(win.w) / c.image_width, double(win.h) / c.image_height,
                          c.image_width,  c.image_height};
-  const model::EncodedImage enc = net->encode_image(
-      model::image_tensor(be, crop_resize(image, win.x0, win.y0, win.w, win.h, c.image_width, c.image_height)));
+  const model::EncodedImage enc = net->encode_image(model::image_tensor(
+      be, crop_resize(image, win.x0, win.y0, win.w, win.h, c.image_width, c.image_height), net->storage()));
   std::vector<model::TileOutput> outputs;
   for (const model::TileInput& in : map.inputs) outputs.push_back(net->match_tile(enc, in, false));
   std::vector<GuidedTile> tiles;

@@ -1,7 +1,8 @@
 // The localization path on the Vulkan backend (lavapipe under the validation layer, and under
 // whatever device profile TRAFFICLOC_DEVICE_PROFILE names: CI runs it under vulkan-minimum)
 // against the CPU backend: the shipped model's network outputs on a generated image (tile
-// ranking and matches), and a tiny trained model's pose.
+// ranking and matches), and a tiny trained model's pose; both again with fp16 storage where
+// the device (under its profile) has 16-bit storage buffers.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,9 +20,10 @@
 namespace trafficloc::localize {
 namespace {
 
-Localization localize_on(Backend& be, const std::string& model_path) {
+Localization localize_on(Backend& be, const std::string& model_path,
+                         model::Precision precision = model::Precision::fp32) {
   const test::LocalizeFixture& f = test::localize_fixture();
-  const auto net = model::load_model(be, model_path);
+  const auto net = model::load_model(be, model_path, precision);
   const io::Dataset data(f.dataset);
   const io::IntersectionRecord rec = data.intersection(f.intersection);
   const PreparedMap map = prepare_map(net->config, data.map(rec));
@@ -82,6 +84,53 @@ TEST(VulkanLocalize, TrainedTinyModelFindsTheSamePose) {
   EXPECT_LT(ev.rre_euler_deg, 2.0);
   EXPECT_LT(ev.rte_m, 0.5);
   const PoseErrors between = pose_errors(c.pose.T_cam_world, v.pose.T_cam_world);
+  EXPECT_LT(between.rre_euler_deg, 0.5);
+  EXPECT_LT(between.rte_m, 0.1);
+  EXPECT_EQ(c.verdict, v.verdict);
+}
+
+// Precision auto: fp16 where the device has 16-bit storage buffers (lavapipe), fp32 where its
+// profile has none (vulkan-minimum); either way the results stay close to the CPU's.
+TEST(VulkanLocalize, AutomaticPrecisionMatchesLikeTheCpu) {
+  cpu::CpuBackend cpu_be(1);
+  vk::VulkanBackend vk_be;
+  const std::string model = TRAFFICLOC_SHIPPED_MODEL;
+  const bool f16 = vk_be.supports_f16_storage();
+  EXPECT_EQ(model::load_model(vk_be, model, model::Precision::automatic)->storage(),
+            f16 ? tensor::DType::F16 : tensor::DType::F32);
+  if (!f16) EXPECT_THROW(model::load_model(vk_be, model, model::Precision::fp16), Error);
+  const Localization c = localize_on(cpu_be, model), v = localize_on(vk_be, model, model::Precision::automatic);
+  // fp16 activations move the fine soft-argmax by fractions of a pixel and flip near-tied
+  // coarse patches (a whole patch away): most matches stay within a few pixels.
+  const double shared_fine = shared_matches(c.matches_all, v.matches_all, 0.5),
+               shared = shared_matches(c.matches_all, v.matches_all, 3.0);
+  std::printf("storage %s: %zu / %zu matches, %.3f / %.3f of the CPU's within 0.5 / 3 px\n", f16 ? "fp16" : "fp32",
+              c.matches_all.pixels.size(), v.matches_all.pixels.size(), shared_fine, shared);
+  ASSERT_EQ(c.tiles.size(), v.tiles.size());
+  for (std::size_t i = 0; i < c.tiles.size(); ++i) {
+    const auto it =
+        std::find_if(v.tiles.begin(), v.tiles.end(), [&](const auto& t) { return t.tile == c.tiles[i].tile; });
+    ASSERT_NE(it, v.tiles.end());
+    EXPECT_NEAR(it->score, c.tiles[i].score, 6e-2 * std::max(1.0, std::abs(c.tiles[i].score)))
+        << "tile " << c.tiles[i].tile;
+    EXPECT_EQ(it->used, c.tiles[i].used) << "tile " << c.tiles[i].tile;
+  }
+  EXPECT_NEAR(double(v.matches_all.pixels.size()), double(c.matches_all.pixels.size()),
+              0.1 * double(c.matches_all.pixels.size()) + 1);
+  EXPECT_GT(shared_fine, 0.5);
+  EXPECT_GT(shared, 0.8);
+}
+
+TEST(VulkanLocalize, AutomaticPrecisionFindsTheSamePose) {
+  const test::LocalizeFixture& f = test::localize_fixture();
+  cpu::CpuBackend cpu_be(1);
+  vk::VulkanBackend vk_be;
+  const Localization c = localize_on(cpu_be, f.trained_model),
+                     v = localize_on(vk_be, f.trained_model, model::Precision::automatic);
+  ASSERT_TRUE(v.ok) << v.pose.reason;
+  const PoseErrors between = pose_errors(c.pose.T_cam_world, v.pose.T_cam_world);
+  std::printf("storage %s: %.3f deg, %.3f m from the CPU's pose\n", vk_be.supports_f16_storage() ? "fp16" : "fp32",
+              between.rre_euler_deg, between.rte_m);
   EXPECT_LT(between.rre_euler_deg, 0.5);
   EXPECT_LT(between.rte_m, 0.1);
   EXPECT_EQ(c.verdict, v.verdict);

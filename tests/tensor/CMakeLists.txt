@@ -1,5 +1,5 @@
 trafficloc_add_test(test_tensor
-  SOURCES op_cases.cpp test_tensor.cpp test_gradcheck.cpp test_vulkan_ops.cpp test_fused_activation.cpp
+  SOURCES op_cases.cpp test_tensor.cpp test_gradcheck.cpp test_vulkan_ops.cpp test_vulkan_fp16.cpp test_fused_activation.cpp
   LIBS trafficloc::tensor trafficloc::nn trafficloc::cpu trafficloc::vk Eigen3::Eigen)
 
 # Push-constant structs are checked against the shaders' blocks at compile time: a struct larger

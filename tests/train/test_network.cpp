@@ -56,7 +56,7 @@ TEST(Network, SavedModelLoadsBackAndBackendsAgree) {
   model::save_model(net, file.string(), false);
   auto outputs = [&](const model::TrafficLocNet& n) {
     tensor::NoGradGuard ng;
-    const model::EncodedImage e = n.encode_image(model::image_tensor(n.backend(), s.image));
+    const model::EncodedImage e = n.encode_image(model::image_tensor(n.backend(), s.image, n.storage()));
     const model::TileOutput t = n.match_tile(e, s.tile, false);
     std::vector<float> v = t.similarity.to_host();
     for (float x : t.frustum_logits.to_host()) v.push_back(x);

@@ -58,7 +58,4 @@ class TfjsGraph {
   std::map<std::string, TfjsWeight> weights_;
 };
 
-// IEEE 754 binary16 to float (subnormals, infinities and NaN included).
-float half_to_float(uint16_t h);
-
 }  // namespace trafficloc::backbone

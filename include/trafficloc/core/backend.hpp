@@ -48,6 +48,9 @@ class Backend {
   virtual ~Backend() = default;
   virtual BackendKind kind() const = 0;
   virtual std::string name() const = 0;  // "cpu (eigen, 2 threads)", "vulkan: llvmpipe ..."
+  // Whether tensors may be stored as fp16 (DType::F16): Vulkan devices with 16-bit storage
+  // buffers, where the kernels read fp16 and compute in fp32.
+  virtual bool supports_f16_storage() const { return false; }
 
   virtual BufferPtr allocate(std::size_t bytes) = 0;
   // Copies host data into a buffer. Ordered after previously queued work.

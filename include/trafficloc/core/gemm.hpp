@@ -1,7 +1,8 @@
 #pragma once
 // The GEMM kernel interface shared by every backend:
 //   C[b] = act( alpha * op(A[b]) * op(B[b]) + beta * C[b] + bias[b] )
-// All matrices are fp32 and row-major with leading dimensions (elements between rows).
+// All matrices are row-major with leading dimensions (elements between rows), stored as fp32
+// or, where the backend supports it (fp16_storage), all four as fp16 with fp32 accumulation.
 // op(A) is M x K, op(B) is K x N, C is M x N. With trans_a, A is stored K x M (and so on).
 #include <algorithm>
 #include <cstdint>
@@ -26,6 +27,9 @@ struct GemmDesc {
   // A stride of 0 broadcasts that operand (e.g. shared weights).
   int64_t batch = 1;
   int64_t stride_a = 0, stride_b = 0, stride_c = 0, stride_bias = 0;
+  bool fp16_storage = false;  // A, B, C and bias are fp16 (Backend::supports_f16_storage())
+
+  std::size_t element_bytes() const { return fp16_storage ? 2 : 4; }
 
   int64_t lda_or_dense() const { return lda ? lda : (trans_a ? M : K); }
   int64_t ldb_or_dense() const { return ldb ? ldb : (trans_b ? K : N); }

@@ -51,7 +51,8 @@ class TrafficLocNet : public nn::Module {
   Tensor patch_encoding;  // (patches, dim) constant
 };
 
-// The network's input tensor from an RGB image of exactly the configured size.
-Tensor image_tensor(Backend& backend, const RgbImage& image);
+// The network's input tensor from an RGB image of exactly the configured size, stored as
+// `dtype` (the network's storage(), nn::Module::set_storage).
+Tensor image_tensor(Backend& backend, const RgbImage& image, tensor::DType dtype);
 
 }  // namespace trafficloc::model

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <string>
 #include <vector>
+#include "trafficloc/core/half.hpp"
 
 #include "trafficloc/nn/module.hpp"
 #include "trafficloc/tensor/tensor.hpp"
@@ -48,9 +49,9 @@ void load_weights(Module& module, const std::vector<TensorRecord>& records);
 
 // The pieces of the format, for tools and tests.
 std::uint64_t fnv1a64(const void* data, std::size_t bytes, std::uint64_t hash = 14695981039346656037ull);
-// IEEE binary16 <-> binary32; round to nearest even, denormals, infinities and NaN kept.
-std::uint16_t float_to_half(float f);
-float half_to_float(std::uint16_t h);
+// IEEE binary16 <-> binary32: trafficloc/core/half.hpp.
+using trafficloc::float_to_half;
+using trafficloc::half_to_float;
 // "[64, 32]", as in the messages.
 std::string shape_text(const tensor::Shape& shape);
 

@@ -17,6 +17,7 @@
 // Modules are neither copyable nor movable (the tree holds pointers to members); keep several
 // in std::vector<std::unique_ptr<...>> and name them "blocks.0", "blocks.1", ...
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -83,6 +84,13 @@ class Module {
   bool training() const { return training_; }
   // Frozen parameters stop requiring gradients (the optimizer and backward skip them).
   void set_frozen(bool frozen);
+  // Stores every parameter and buffer of the tree as `dtype` (F32, or F16 on a backend with
+  // fp16 storage: inference only, the parameters stop requiring gradients), and so every
+  // tensor the modules build from host data (host_tensor): the activations follow.
+  void set_storage(tensor::DType dtype);
+  tensor::DType storage() const { return storage_; }
+  // Host values uploaded in the tree's storage dtype.
+  Tensor host_tensor(Shape shape, std::span<const float> values) const;
 
  protected:
   // Creates the parameter `member` (shape, initial values from the path seed) and registers it.
@@ -97,11 +105,13 @@ class Module {
   };
   void collect(std::vector<Named>& out, bool parameters) const;
   void charge(const std::string& name, std::int64_t values);
+  void set_storage_flag(tensor::DType dtype);
   Backend* backend_;
   std::int64_t* value_budget_;
   std::string path_;
   std::uint64_t seed_;
   bool training_ = true;
+  tensor::DType storage_ = tensor::DType::F32;
   std::vector<std::pair<std::string, Module*>> children_;
   std::vector<Entry> parameters_, buffers_;
 };

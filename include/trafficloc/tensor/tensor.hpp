@@ -1,7 +1,9 @@
 #pragma once
 // Tensor: a shape and row-major storage on one backend (Vulkan device or CPU). Views for
 // reshape and leading-dimension slicing share storage. fp32 is the working precision; fp64
-// exists on the CPU backend only (finite-difference checks), int32 holds indices.
+// exists on the CPU backend only (finite-difference checks), int32 holds indices, fp16 is a
+// storage format for inference on Vulkan devices with 16-bit storage buffers (kernels read it,
+// compute in fp32 and round their outputs to it).
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -13,7 +15,7 @@
 
 namespace trafficloc::tensor {
 
-enum class DType : uint8_t { F32, F64, I32 };
+enum class DType : uint8_t { F32, F64, I32, F16 };
 std::size_t element_size(DType d);
 const char* to_string(DType d);
 
@@ -33,11 +35,12 @@ class Tensor {
   static Tensor from_host(Backend& backend, Shape shape, std::span<const float> values);
   static Tensor from_host(Backend& backend, Shape shape, std::span<const double> values);
   static Tensor from_host(Backend& backend, Shape shape, std::span<const int32_t> values);
-  // Values converted to `dtype` (F32 or F64) on upload.
+  // Values converted to `dtype` (F32, F64 or F16) on upload.
   static Tensor from_host_as(Backend& backend, Shape shape, std::span<const double> values,
                              DType dtype);
+  static Tensor from_host_as(Backend& backend, Shape shape, std::span<const float> values, DType dtype);
 
-  // Waits for queued work and downloads. to_host converts F64 to float.
+  // Waits for queued work and downloads. to_host converts F64 and F16 to float.
   std::vector<float> to_host() const;
   std::vector<double> to_host_f64() const;
   std::vector<int32_t> to_host_i32() const;

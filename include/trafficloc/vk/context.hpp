@@ -57,6 +57,7 @@ enum class Access { Read, Write, ReadWrite };
 enum class BindAs {
   StorageBuffer,        // layout(std430) buffer
   UniformTexelRGBA32F,  // uniform samplerBuffer read with texelFetch, 16-byte texels
+  UniformTexelRGBA16F,  // the same over fp16 storage, 8-byte texels (texelFetch returns fp32)
   UniformTexelR32F,     // uniform samplerBuffer, 4-byte texels
 };
 

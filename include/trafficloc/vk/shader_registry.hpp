@@ -1,6 +1,7 @@
 #pragma once
 // The SPIR-V kernels embedded at build time (cmake/Shaders.cmake), looked up by name.
-// A kernel's name is its path under shaders/ without ".comp", e.g. "linalg/gemm_texel".
+// A kernel's name is its path under shaders/ without ".comp", e.g. "linalg/gemm_texel"; its
+// fp16-storage build is that name with ".f16" (shaders/common/storage_precision.glsl).
 #include <cstddef>
 #include <span>
 #include <string_view>

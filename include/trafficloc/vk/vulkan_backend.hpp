@@ -18,6 +18,8 @@ class VulkanBackend final : public Backend {
   BackendKind kind() const override { return BackendKind::Vulkan; }
   std::string name() const override;
   Context& context() { return *context_; }
+  // 16-bit storage buffers enabled on the device (its own feature, under the device profile).
+  bool supports_f16_storage() const override { return context_->device().storage_buffer_16bit; }
 
   BufferPtr allocate(std::size_t bytes) override;
   void upload(const BufferSlice& dst, const void* src, std::size_t bytes) override;

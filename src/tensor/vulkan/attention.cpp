@@ -56,7 +56,7 @@ bool VulkanKernels::attention_backward(const Tensor& q, const Tensor& k, const T
   if (!fits) return false;
   const int64_t C = H * D;
   // rowdot[b, h, i] = <dO, O> of each output row.
-  Tensor rowdot = Tensor::empty(q.backend(), {B * H * Lq});
+  Tensor rowdot = Tensor::empty(q.backend(), {B * H * Lq}, q.dtype());
   for (int64_t b = 0; b < B; ++b) {
     const Tensor ob = o.view({o.numel()}).rows(b * Lq * C, (b + 1) * Lq * C);
     const Tensor gb = go.view({go.numel()}).rows(b * Lq * C, (b + 1) * Lq * C);
@@ -106,7 +106,7 @@ void VulkanKernels::attention_dscores(const Tensor& prob, const Tensor& dp, cons
                                       const Tensor& go, int64_t H, int64_t Lq, int64_t Lk,
                                       int64_t D, float scale) {
   if (!binds(prob, 5)) return on_host(&detail::Kernels::attention_dscores, prob, prob, dp, o, go, H, Lq, Lk, D, scale);
-  Tensor rowdot = Tensor::empty(prob.backend(), {H * Lq});
+  Tensor rowdot = Tensor::empty(prob.backend(), {H * Lq}, prob.dtype());
   struct { uint32_t H, Lq, Lk, D, p_off, dp_off, o_off, go_off, rd_off; float scale; } p{
       u32(H), u32(Lq), u32(Lk), u32(D), off(prob), off(dp), off(o), off(go), off(rowdot), scale};
   // Mode 0: the row dot products; mode 1: the score gradients.

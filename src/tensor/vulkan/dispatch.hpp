@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
+#include <string>
 #include <type_traits>
 #include <utility>
 #include <vector>
@@ -50,12 +51,22 @@ inline vk::Binding storage_binding(const Tensor& t, vk::Access access) {
 inline vk::Binding rd(const Tensor& t) { return storage_binding(t, vk::Access::Read); }
 inline vk::Binding wr(const Tensor& t) { return storage_binding(t, vk::Access::Write); }
 inline vk::Binding rw(const Tensor& t) { return storage_binding(t, vk::Access::ReadWrite); }
-// RGBA32F texel binding and the view's offset in 16-byte texels (offset must be a multiple of 4).
+// RGBA texel binding (RGBA32F, or RGBA16F for f16 tensors) and the view's offset in texels of
+// four elements (the offset must be a multiple of 4).
 inline vk::Binding texel_rd(const Tensor& t) {
-  return vk::texel_in(BufferSlice(t.buffer(), base_bytes(t, true)));
+  return {BufferSlice(t.buffer(), base_bytes(t, true)), 0, vk::Access::Read,
+          t.dtype() == DType::F16 ? vk::BindAs::UniformTexelRGBA16F : vk::BindAs::UniformTexelRGBA32F};
 }
 inline uint32_t texel_off4(const Tensor& t) {
-  return u32(int64_t((std::size_t(t.offset()) * 4 - base_bytes(t, true)) / 16));
+  const std::size_t e = t.element_bytes();
+  return u32(int64_t((std::size_t(t.offset()) * e - base_bytes(t, true)) / (4 * e)));
+}
+
+// The registry name of Shader for tensors like `any`: its fp16-storage build for f16 tensors
+// (shaders/common/storage_precision.glsl). Every real tensor a kernel binds has `any`'s dtype.
+template <class Shader>
+std::string kernel_name(const Tensor& any) {
+  return any.dtype() == DType::F16 ? std::string(Shader::name) + ".f16" : std::string(Shader::name);
 }
 
 // The push struct recorded for Shader must have exactly the size of the shader's block: a
@@ -74,7 +85,8 @@ template <class Shader, class Push>
 void dispatch(const Tensor& any, std::vector<uint32_t> spec, std::initializer_list<vk::Binding> bindings,
               const Push& push, uint32_t gx, uint32_t gy, uint32_t gz, uint32_t local_size_x = 0) {
   check_push<Shader, Push>();
-  context_of(any).dispatch(vk::Kernel{Shader::name, std::move(spec), local_size_x}, bindings, push, gx, gy, gz);
+  context_of(any).dispatch(vk::Kernel{kernel_name<Shader>(any), std::move(spec), local_size_x}, bindings, push, gx, gy,
+                           gz);
 }
 
 // Records a 1-D dispatch of n invocations, spread over a 2-D grid when the group count exceeds
@@ -91,7 +103,7 @@ void run_1d(const Tensor& any, std::initializer_list<vk::Binding> bindings, cons
   const int64_t groups = (n + size - 1) / size;
   const uint32_t gx = static_cast<uint32_t>(std::min<int64_t>(groups, ctx.device().max_workgroup_count[0]));
   const uint32_t gy = u32((groups + gx - 1) / gx);
-  ctx.dispatch(vk::Kernel{Shader::name, std::move(spec), size}, bindings, push, gx, gy, 1);
+  ctx.dispatch(vk::Kernel{kernel_name<Shader>(any), std::move(spec), size}, bindings, push, gx, gy, 1);
 }
 
 }  // namespace trafficloc::tensor::vulkan

@@ -1,5 +1,8 @@
 // Vulkan kernels: fill, copies, unary and binary elementwise ops, Adam.
 #include <cstring>
+#include <vector>
+
+#include "trafficloc/core/half.hpp"
 
 #include "dispatch.hpp"
 #include "vulkan_kernels.hpp"
@@ -11,6 +14,16 @@ void VulkanKernels::fill(const Tensor& y, double value) {
   if (y.dtype() == DType::I32) {
     const int32_t v = static_cast<int32_t>(value);
     std::memcpy(&bits, &v, 4);
+  } else if (y.dtype() == DType::F16) {
+    const uint32_t h = float_to_half(static_cast<float>(value));
+    bits = h | (h << 16);
+    // A fill command covers whole 4-byte words: an f16 view at an odd element offset or of an
+    // odd length is written from the host instead.
+    if (y.slice().offset % 4 != 0 || y.bytes() % 4 != 0) {
+      const std::vector<uint16_t> halves(static_cast<std::size_t>(y.numel()), static_cast<uint16_t>(h));
+      y.backend().upload(y.slice(), halves.data(), y.bytes());
+      return;
+    }
   } else {
     bits = vk::float_bits(static_cast<float>(value));
   }

@@ -12,6 +12,7 @@
 
 #include "../kernels.hpp"
 #include "dispatch.hpp"
+#include "trafficloc/core/half.hpp"
 
 namespace trafficloc::tensor::vulkan {
 
@@ -39,9 +40,11 @@ template <class T>
 T&& host_arg(T&& value, std::deque<HostCopy>&) {
   return std::forward<T>(value);
 }
+// f16 tensors get f32 host copies (the CPU kernels compute in f32), rounded back on upload.
 inline const Tensor& host_arg(const Tensor& t, std::deque<HostCopy>& copies) {
   if (!t.defined()) return t;
-  HostCopy& c = copies.emplace_back(HostCopy{&t, t.to(host_backend()), {}});
+  const DType host_dtype = t.dtype() == DType::F16 ? DType::F32 : t.dtype();
+  HostCopy& c = copies.emplace_back(HostCopy{&t, t.to(host_backend(), host_dtype), {}});
   const unsigned char* bytes = host_bytes(c.host);
   c.before.assign(bytes, bytes + c.host.bytes());
   return c.host;
@@ -59,8 +62,14 @@ R on_host(R (detail::Kernels::*kernel)(Params...), const Tensor& any, Args&&... 
   auto upload_changed = [&] {
     for (HostCopy& c : copies) {
       const unsigned char* now = host_bytes(c.host);
-      if (std::memcmp(now, c.before.data(), c.before.size()) != 0)
+      if (std::memcmp(now, c.before.data(), c.before.size()) == 0) continue;
+      if (c.device->dtype() == DType::F16) {
+        std::vector<std::uint16_t> halves(static_cast<std::size_t>(c.host.numel()));
+        floats_to_halves({reinterpret_cast<const float*>(now), halves.size()}, halves);
+        c.device->backend().upload(c.device->slice(), halves.data(), c.device->bytes());
+      } else {
         c.device->backend().upload(c.device->slice(), now, c.host.bytes());
+      }
     }
   };
   if constexpr (std::is_void_v<R>) {
