@@ -117,8 +117,8 @@ TEST(VulkanLocalize, AutomaticPrecisionMatchesLikeTheCpu) {
   }
   EXPECT_NEAR(double(v.matches_all.pixels.size()), double(c.matches_all.pixels.size()),
               0.1 * double(c.matches_all.pixels.size()) + 1);
-  EXPECT_GT(shared_fine, 0.5);
-  EXPECT_GT(shared, 0.8);
+  EXPECT_GT(shared_fine, 0.8);
+  EXPECT_GT(shared, 0.9);
 }
 
 TEST(VulkanLocalize, AutomaticPrecisionFindsTheSamePose) {
