@@ -7,6 +7,7 @@
 #include <string>
 
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/vk/shader_registry.hpp"
 #include "trafficloc/vk/vulkan_backend.hpp"
 
 namespace trafficloc::vk {
@@ -77,7 +78,6 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
   Context& ctx = *context_;
   // fp16 storage: every operand and C in halves, texels of 4 halves, the ".f16" shader builds.
   const std::size_t elem = d.element_bytes(), texel_bytes = 4 * elem;
-  const std::string variant = d.fp16_storage ? ".f16" : "";
   const int64_t K4 = ceil_div(d.K, 4), N4 = ceil_div(d.N, 4);
   const std::size_t align = std::max<std::size_t>(
       {ctx.device().min_storage_buffer_offset_alignment, ctx.device().min_texel_buffer_offset_alignment, 16});
@@ -103,7 +103,8 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
     PackPush pp{int32_t(rows_out), int32_t(cols4_out), int32_t(rows_in), int32_t(cols_in), int32_t(row_stride),
                 int32_t(col_stride), int32_t(rem), int32_t(batch_stride), int32_t(per_batch4)};
     const int64_t groups = std::min<int64_t>(ceil_div(per_batch4, 64), int64_t(ctx.device().max_workgroup_count[0]));
-    ctx.dispatch({"linalg/gemm_pack" + variant}, {in(base), out(op.slice)}, pp, uint32_t(groups), uint32_t(d.batch));
+    ctx.dispatch({shader_build("linalg/gemm_pack", d.fp16_storage)}, {in(base), out(op.slice)}, pp, uint32_t(groups),
+                 uint32_t(d.batch));
     return op;
   };
 
@@ -164,7 +165,7 @@ void VulkanBackend::gemm(const GemmDesc& d, const BufferSlice& a, const BufferSl
       {c_base, 0, d.beta != 0.f ? Access::ReadWrite : Access::Write, BindAs::StorageBuffer},
       {bias_base, 0, Access::Read, BindAs::StorageBuffer},
   };
-  const Kernel kernel{(texel ? "linalg/gemm_texel" : "linalg/gemm_storage") + variant,
+  const Kernel kernel{shader_build(texel ? "linalg/gemm_texel" : "linalg/gemm_storage", d.fp16_storage),
                       {tile.lanes, tile.tm, tile.tn4, tile.ku, std::bit_cast<uint32_t>(d.act_scale), uint32_t(d.act),
                        uint32_t(d.bias), d.beta != 0.f ? 1u : 0u}};
   const uint32_t gx = uint32_t(ceil_div(N4, tile.lanes * tile.tn4)), gy = uint32_t(ceil_div(d.M, tile.tm));

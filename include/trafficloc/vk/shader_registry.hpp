@@ -4,6 +4,7 @@
 // fp16-storage build is that name with ".f16" (shaders/common/storage_precision.glsl).
 #include <cstddef>
 #include <span>
+#include <string>
 #include <string_view>
 
 namespace trafficloc::vk {
@@ -15,6 +16,13 @@ struct ShaderBinary {
 };
 
 std::span<const ShaderBinary> all_shaders();
+
+// The registry name of kernel `name` built for fp32 or for fp16 storage.
+inline std::string shader_build(std::string_view name, bool fp16_storage) {
+  std::string s(name);
+  if (fp16_storage) s += ".f16";
+  return s;
+}
 
 // nullptr when no kernel has that name.
 inline const ShaderBinary* find_shader(std::string_view name) {

@@ -15,10 +15,11 @@
 #include <utility>
 #include <vector>
 
+#include "shader_push_constants.hpp"
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/tensor/tensor.hpp"
 #include "trafficloc/vk/context.hpp"
-#include "shader_push_constants.hpp"
+#include "trafficloc/vk/shader_registry.hpp"
 
 namespace trafficloc::tensor::vulkan {
 
@@ -66,7 +67,7 @@ inline uint32_t texel_off4(const Tensor& t) {
 // (shaders/common/storage_precision.glsl). Every real tensor a kernel binds has `any`'s dtype.
 template <class Shader>
 std::string kernel_name(const Tensor& any) {
-  return any.dtype() == DType::F16 ? std::string(Shader::name) + ".f16" : std::string(Shader::name);
+  return vk::shader_build(Shader::name, any.dtype() == DType::F16);
 }
 
 // The push struct recorded for Shader must have exactly the size of the shader's block: a
