@@ -55,6 +55,7 @@ ScratchImageEncoder::ScratchImageEncoder(const nn::Scope& s, const ModelConfig& 
     lateral.push_back(std::make_unique<nn::Conv2d>(child("lateral." + std::to_string(l)), to, to, 1));
   }
   buffer(minus_one, "minus_one", Tensor::full(backend(), {c.image_width}, -1.0));
+  fine_head.keep_f32_storage();  // the fine map is soft-argmaxed (TrafficLocNet's heads)
 }
 
 ImageFeatures ScratchImageEncoder::operator()(const Tensor& image) const {
@@ -80,6 +81,7 @@ PretrainedImageEncoder::PretrainedImageEncoder(const nn::Scope& s, const ModelCo
   TL_CHECK(c.image_width % 32 == 0 && c.image_height % 32 == 0,
            "the pretrained image encoder needs an input size that is a multiple of 32");
   if (c.freeze_backbone) backbone.set_frozen(true);
+  fine_head.keep_f32_storage();  // the fine map is soft-argmaxed (TrafficLocNet's heads)
 }
 
 ImageFeatures PretrainedImageEncoder::operator()(const Tensor& image) const {

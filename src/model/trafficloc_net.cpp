@@ -18,6 +18,11 @@ TrafficLocNet::TrafficLocNet(const nn::Scope& s, const ModelConfig& c)
       point_fine_head(child("point_fine_head"), c.dim + c.point_channels, c.fine_channels) {
   const std::vector<float> pe = patch_positional_encoding(c.grid_cols(), c.grid_rows(), c.dim);
   buffer(patch_encoding, "patch_encoding", Tensor::from_host(backend(), {c.patches(), c.dim}, std::span<const float>(pe)));
+  // The heads stay f32 under fp16 storage: their outputs are ranked, thresholded and
+  // soft-argmaxed, and fp16 there moved poses by tenths of a degree (docs/edge_runtime.md).
+  for (nn::Module* head : std::initializer_list<nn::Module*>{&frustum_hidden, &frustum_out, &point_coarse_head,
+                                                             &image_coarse_head, &point_fine_head})
+    head->keep_f32_storage();
 }
 
 EncodedImage TrafficLocNet::encode_image(const Tensor& image) const {
@@ -50,7 +55,8 @@ TileOutput TrafficLocNet::match_tile(const EncodedImage& image, const TileInput&
   out.frustum_logits = frustum_out(frustum_hidden(pts, Activation::GELU));
   out.point_coarse = l2_normalize(point_coarse_head(pts), 1);
   // (dim, patches) = W img^T: the GEMM reads the tokens transposed.
-  out.image_coarse = l2_normalize(matmul(image_coarse_head.weight, img, false, true), 0);
+  out.image_coarse =
+      l2_normalize(matmul(image_coarse_head.weight, cast(img, image_coarse_head.weight.dtype()), false, true), 0);
   out.similarity = matmul(out.point_coarse, out.image_coarse);
   std::vector<int32_t> centre_rows(tile.groups.centre_indices.begin(), tile.groups.centre_indices.end());
   out.point_fine = l2_normalize(point_fine_head(concat_columns(pts, gather_rows(pf.points, centre_rows))), 1);

@@ -16,7 +16,9 @@ Linear::Linear(const Scope& s, int64_t in, int64_t out, bool with_bias) : Module
   if (with_bias) parameter(bias, "bias", {out}, Init::constant(0.f));
 }
 
-Tensor Linear::operator()(const Tensor& x, Activation act) const { return linear(x, weight, bias, act); }
+Tensor Linear::operator()(const Tensor& x, Activation act) const {
+  return linear(cast(x, weight.dtype()), weight, bias, act);
+}
 
 Conv2d::Conv2d(const Scope& s, int64_t in, int64_t out, int kernel, int stride_, bool with_bias)
     : Module(s), stride(stride_), padding(kernel / 2) {
@@ -25,7 +27,9 @@ Conv2d::Conv2d(const Scope& s, int64_t in, int64_t out, int kernel, int stride_,
   if (with_bias) parameter(bias, "bias", {out}, Init::constant(0.f));
 }
 
-Tensor Conv2d::operator()(const Tensor& x) const { return conv2d(x, weight, bias, stride, padding); }
+Tensor Conv2d::operator()(const Tensor& x) const {
+  return conv2d(cast(x, weight.dtype()), weight, bias, stride, padding);
+}
 
 LayerNorm::LayerNorm(const Scope& s, int64_t dim, float e) : Module(s), eps(e) {
   parameter(gamma, "gamma", {dim}, Init::constant(1.f));

@@ -102,16 +102,17 @@ void Module::set_storage(tensor::DType dtype) {
   TL_CHECK(dtype == tensor::DType::F32 || dtype == tensor::DType::F16,
            "module '" << path_ << "': storage must be f32 or f16, not " << tensor::to_string(dtype));
   if (dtype != tensor::DType::F32) set_frozen(true);
-  for (const std::vector<Named>& list : {named_parameters(), named_buffers()})
-    for (const Named& n : list)
-      if (n.tensor->defined() && n.tensor->dtype() != dtype && n.tensor->dtype() != tensor::DType::I32)
-        *n.tensor = n.tensor->to(*backend_, dtype);
-  set_storage_flag(dtype);
+  convert_storage(dtype);
 }
 
-void Module::set_storage_flag(tensor::DType dtype) {
+void Module::convert_storage(tensor::DType dtype) {
+  if (keeps_f32_) dtype = tensor::DType::F32;
+  for (const std::vector<Entry>* list : {&parameters_, &buffers_})
+    for (const Entry& e : *list)
+      if (e.tensor->defined() && e.tensor->dtype() != dtype && e.tensor->dtype() != tensor::DType::I32)
+        *e.tensor = e.tensor->to(*backend_, dtype);
   storage_ = dtype;
-  for (auto& [name, m] : children_) m->set_storage_flag(dtype);
+  for (auto& [name, m] : children_) m->convert_storage(dtype);
 }
 
 Tensor Module::host_tensor(Shape shape, std::span<const float> values) const {

@@ -16,6 +16,9 @@ TL_KERNEL(fill, (const Tensor& y, double value))
 // dst[r*dst_ld + c] = src[r*src_ld + c] for r < rows, c < cols (element offsets in the views).
 TL_KERNEL(copy2d, (const Tensor& src, int64_t src_ld, const Tensor& dst, int64_t dst_ld,
                    int64_t rows, int64_t cols))
+// y[i] = x[i] stored as y's dtype (same element count): f32 <-> f64 on the CPU, f16 <-> f32 on
+// Vulkan.
+TL_KERNEL(convert, (const Tensor& x, const Tensor& y))
 TL_KERNEL(unary, (UnaryOp op, float alpha, const Tensor& x, const Tensor& y))
 TL_KERNEL(unary_backward, (UnaryOp op, float alpha, const Tensor& x, const Tensor& gy,
                            const Tensor& gx))

@@ -110,4 +110,17 @@ Tensor activation_op(const Tensor& y, Activation act, float act_scale) {
 
 }  // namespace detail
 
+Tensor cast(const Tensor& x, DType dtype) {
+  check_real(x, "cast");
+  TL_CHECK(dtype != DType::I32, "cast: wants a real dtype (f32, f64 or f16), not i32");
+  if (x.dtype() == dtype) return x;
+  Tensor y = empty_like(x, x.shape(), dtype);
+  if (x.numel()) kernels_for(x).convert(x, y);
+  if (should_record({&x})) {
+    const DType from = x.dtype();
+    record("cast", {x}, {&y}, [from](const std::vector<Tensor>& g) { return std::vector<Tensor>{cast(g[0], from)}; });
+  }
+  return y;
+}
+
 }  // namespace trafficloc::tensor

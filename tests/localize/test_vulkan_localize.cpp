@@ -12,9 +12,12 @@
 #include "localize_fixture.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
 #include "trafficloc/io/dataset.hpp"
+#include "trafficloc/io/image.hpp"
 #include "trafficloc/localize/localizer.hpp"
 #include "trafficloc/model/model_loading.hpp"
+#include "trafficloc/model/network_input.hpp"
 #include "trafficloc/pose/metrics.hpp"
+#include "trafficloc/tensor/ops.hpp"
 #include "trafficloc/vk/vulkan_backend.hpp"
 
 namespace trafficloc::localize {
@@ -119,6 +122,44 @@ TEST(VulkanLocalize, AutomaticPrecisionMatchesLikeTheCpu) {
               0.1 * double(c.matches_all.pixels.size()) + 1);
   EXPECT_GT(shared_fine, 0.8);
   EXPECT_GT(shared, 0.9);
+}
+
+// Mixed storage: the trunk (backbone, point encoder, fusion) in fp16, the heads whose outputs
+// are ranked, thresholded and soft-argmaxed in f32, reading the trunk through a device cast.
+TEST(VulkanLocalize, Fp16StorageKeepsTheHeadsInFloat32) {
+  vk::VulkanBackend vk_be;
+  if (!vk_be.supports_f16_storage()) {  // vulkan-minimum: no fp16 storage to mix, and it is refused
+    EXPECT_THROW(model::load_model(vk_be, TRAFFICLOC_SHIPPED_MODEL, model::Precision::fp16), Error);
+    return;
+  }
+  const auto net = model::load_model(vk_be, TRAFFICLOC_SHIPPED_MODEL, model::Precision::fp16);
+  EXPECT_EQ(net->storage(), tensor::DType::F16);
+  const std::vector<std::string> heads{"image_encoder.fine_head.", "frustum_hidden.",    "frustum_out.",
+                                       "point_coarse_head.",       "image_coarse_head.", "point_fine_head."};
+  int f32 = 0, f16 = 0;
+  for (const nn::Module::Named& n : net->named_parameters()) {
+    const bool head =
+        std::any_of(heads.begin(), heads.end(), [&](const std::string& h) { return n.name.starts_with(h); });
+    EXPECT_EQ(n.tensor->dtype(), head ? tensor::DType::F32 : tensor::DType::F16) << n.name;
+    (head ? f32 : f16) += 1;
+  }
+  EXPECT_EQ(f32, 11) << "five linear heads (one without a bias) and the fine convolution";
+  EXPECT_GT(f16, 100);
+  const test::LocalizeFixture& f = test::localize_fixture();
+  const io::Dataset data(f.dataset);
+  const io::IntersectionRecord rec = data.intersection(f.intersection);
+  const PreparedMap map = prepare_map(net->config, data.map(rec));
+  const RgbImage image = data.image(rec, std::size_t(f.image));
+  const model::ImageWindow win = model::network_window(image.width, image.height, net->config);
+  tensor::NoGradGuard no_grad;
+  const model::EncodedImage enc = net->encode_image(model::image_tensor(
+      vk_be, crop_resize(image, win.x0, win.y0, win.w, win.h, net->config.image_width, net->config.image_height),
+      net->storage()));
+  EXPECT_EQ(enc.tokens.dtype(), tensor::DType::F16);
+  EXPECT_EQ(enc.fine_map.dtype(), tensor::DType::F32);
+  const model::TileOutput t = net->match_tile(enc, map.inputs.front(), false);
+  for (const tensor::Tensor* out : {&t.frustum_logits, &t.similarity, &t.point_fine})
+    EXPECT_EQ(out->dtype(), tensor::DType::F32);
 }
 
 TEST(VulkanLocalize, AutomaticPrecisionFindsTheSamePose) {

@@ -84,6 +84,25 @@ TEST(Autograd, AccumulatesLeafGradientsAndClearsTape) {
   EXPECT_FALSE(x.grad().defined());
 }
 
+TEST(Tensor, CastConvertsAndItsGradientConvertsBack) {
+  cpu::CpuBackend be(1);
+  const std::vector<float> xv{1.5f, -2.25f, 0.1f, 4.f};
+  Tensor x = Tensor::from_host(be, {4}, std::span<const float>(xv));
+  EXPECT_EQ(cast(x, DType::F32).buffer(), x.buffer()) << "same dtype: x itself";
+  x.requires_grad_();
+  const Tensor wide = cast(slice_rows(x, 1, 4), DType::F64);  // an offset view
+  EXPECT_EQ(wide.dtype(), DType::F64);
+  const std::vector<double> w = wide.to_host_f64();
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(w[std::size_t(i)], double(xv[std::size_t(i) + 1]));
+  // y = sum(cast(x)^2) over the view: dy/dx = 2x there, 0 at the first element, in x's dtype.
+  backward(sum(mul(wide, wide), 0));
+  EXPECT_EQ(x.grad().dtype(), DType::F32);
+  const std::vector<float> g = x.grad().to_host();
+  EXPECT_EQ(g[0], 0.f);
+  for (int i = 1; i < 4; ++i) EXPECT_FLOAT_EQ(g[std::size_t(i)], 2 * xv[std::size_t(i)]);
+  EXPECT_THROW(cast(x, DType::I32), Error);
+}
+
 TEST(Autograd, NoGradRecordsNothing) {
   cpu::CpuBackend be(1);
   Tensor x = Tensor::full(be, {4, 4}, 0.5);

@@ -92,6 +92,29 @@ TEST(Fp16Storage, UploadsRoundToNearestAndDownloadsExactly) {
       back);
 }
 
+// The device-side conversion the network's f32 heads read their fp16 inputs through.
+TEST(Fp16Storage, CastConvertsOnTheDeviceBothWays) {
+  vk::VulkanBackend& be = shared_vulkan();
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> u(-3.f, 3.f);
+  for (int64_t n : {1, 7, 1000}) {
+    std::vector<float> v(std::size_t(n) + 3);
+    for (float& x : v) x = u(rng);
+    const Tensor f32 = Tensor::from_host(be, {n + 3}, std::span<const float>(v)).rows(3, n + 3);  // offset 3
+    const Tensor h = cast(f32, DType::F16);
+    ASSERT_EQ(h.dtype(), DType::F16);
+    std::vector<float> want(v.begin() + 3, v.end());
+    for (float& x : want) x = rounded(x);
+    EXPECT_EQ(h.to_host(), want) << n << " elements narrowed";
+    const Tensor wide = cast(h.rows(n / 2, n), DType::F32);  // an odd offset into the halves
+    ASSERT_EQ(wide.dtype(), DType::F32);
+    EXPECT_EQ(wide.to_host(), std::vector<float>(want.begin() + n / 2, want.end())) << n << " elements widened";
+  }
+  const Tensor h = Tensor::full(be, {3}, 1.0, DType::F16);
+  EXPECT_EQ(cast(h, DType::F16).buffer(), h.buffer());
+  EXPECT_THROW(cast(h, DType::F64), Error) << "Vulkan has no f64";
+}
+
 TEST(Fp16Storage, FillsOfAnyLength) {
   vk::VulkanBackend& be = shared_vulkan();
   // Even lengths use the 4-byte fill command, odd ones (a half word left over) the host.

@@ -89,6 +89,10 @@ class Module {
   // tensor the modules build from host data (host_tensor): the activations follow.
   void set_storage(tensor::DType dtype);
   tensor::DType storage() const { return storage_; }
+  // This module and its sub-modules stay f32 whatever set_storage asks of the tree: layers
+  // whose outputs are read as numbers (similarities, soft-argmax windows, logits) and would
+  // move with fp16's three significant digits. Linear and Conv2d convert their input.
+  void keep_f32_storage() { keeps_f32_ = true; }
   // Host values uploaded in the tree's storage dtype.
   Tensor host_tensor(Shape shape, std::span<const float> values) const;
 
@@ -105,12 +109,13 @@ class Module {
   };
   void collect(std::vector<Named>& out, bool parameters) const;
   void charge(const std::string& name, std::int64_t values);
-  void set_storage_flag(tensor::DType dtype);
+  void convert_storage(tensor::DType dtype);
   Backend* backend_;
   std::int64_t* value_budget_;
   std::string path_;
   std::uint64_t seed_;
   bool training_ = true;
+  bool keeps_f32_ = false;
   tensor::DType storage_ = tensor::DType::F32;
   std::vector<std::pair<std::string, Module*>> children_;
   std::vector<Entry> parameters_, buffers_;

@@ -18,5 +18,8 @@ Tensor hard_swish(const Tensor& x);    // x * relu6(x + 3) / 6
 Tensor hard_sigmoid(const Tensor& x);  // relu6(x + 3) / 6
 Tensor exp(const Tensor& x);
 Tensor log(const Tensor& x);  // natural logarithm; nan below 0, -inf at 0
+// x stored as `dtype`, converted where it lives (f32 <-> f64 on the CPU backend, f16 <-> f32
+// on Vulkan); x itself when it already is. The gradient converts back.
+Tensor cast(const Tensor& x, DType dtype);
 
 }  // namespace trafficloc::tensor

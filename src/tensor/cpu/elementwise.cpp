@@ -95,6 +95,19 @@ void CpuKernels::copy2d(const Tensor& src, int64_t src_ld, const Tensor& dst, in
     std::memcpy(d + r * dst_ld * es, s + r * src_ld * es, static_cast<std::size_t>(cols) * es);
 }
 
+void CpuKernels::convert(const Tensor& x, const Tensor& y) {
+  const int64_t n = x.numel();
+  real_dispatch(x, [&](auto from_) {
+    real_dispatch(y, [&](auto to_) {
+      using From = decltype(from_);
+      using To = decltype(to_);
+      const From* px = ptr<From>(x);
+      To* py = ptr<To>(y);
+      for (int64_t i = 0; i < n; ++i) py[i] = static_cast<To>(px[i]);
+    });
+  });
+}
+
 void CpuKernels::unary(UnaryOp op, float alpha, const Tensor& x, const Tensor& y) {
   const int nt = threads_of(x);
   const int64_t n = x.numel();

@@ -45,6 +45,18 @@ void VulkanKernels::copy2d(const Tensor& src, int64_t src_ld, const Tensor& dst,
   run_1d<shaders::nn_copy2d>(src, {rd(src), wr(dst)}, p, rows * cols, 256);
 }
 
+void VulkanKernels::convert(const Tensor& x, const Tensor& y) {
+  TL_CHECK(
+      (x.dtype() == DType::F16) != (y.dtype() == DType::F16) && (x.dtype() == DType::F32 || y.dtype() == DType::F32),
+      "convert: Vulkan converts between f16 and f32, not " << to_string(x.dtype()) << " to " << to_string(y.dtype()));
+  // The fp16-storage build reads and writes both types; which way is a specialization constant.
+  const Tensor& half = x.dtype() == DType::F16 ? x : y;
+  struct {
+    uint32_t n, x_off, y_off;
+  } p{u32(x.numel()), off(x), off(y)};
+  run_1d<shaders::nn_convert>(half, {rd(x), wr(y)}, p, x.numel(), 256, {x.dtype() == DType::F16 ? 1u : 0u});
+}
+
 void VulkanKernels::unary(UnaryOp op, float alpha, const Tensor& x, const Tensor& y) {
   struct { uint32_t n, x_off, y_off; float alpha; } p{u32(x.numel()), off(x), off(y), alpha};
   if (p.n % 4 == 0 && p.x_off % 4 == 0 && p.y_off % 4 == 0) {
