@@ -139,6 +139,7 @@ int run_eval(const Args& args) {
                    lo.prior.max_pitch_deg, lo.prior.min_height, lo.prior.max_height)
                 .c_str()
           : "off");
+  settings += format(", ransac-seed %llu", static_cast<unsigned long long>(lo.seed));
   std::printf("model %s, focal %s, tiles %s, every %d\n%s\n\n%s", model_path.c_str(), focal.c_str(),
               p.get("tiles").c_str(), every, settings.c_str(), md.c_str());
   if (!out.empty()) {

@@ -39,6 +39,8 @@ std::vector<OptionSpec> localize_option_specs() {
                      std::to_string(d.focal_hypotheses), 0, 16),
       integer_option("patches-per-group", "fine matches per group from its best coarse patches",
                      std::to_string(d.patches_per_group), 1, 8),
+      integer_option("ransac-seed", "seed of the PnP-RANSAC sampler (the same seed and input give the same pose)",
+                     std::to_string(d.seed), 0),
       flag_option("no-guided", "do not refine the chosen pose by re-matching in windows at its projections"),
       flag_option("no-camera-prior", "accept any pose, not only an upright roadside camera's"),
       number_option("max-roll", "camera prior: largest roll from upright (deg)", number_text(d.prior.max_roll_deg), 0,
@@ -65,6 +67,7 @@ localize::LocalizeOptions localize_options_from(const ArgParser& p) {
   o.hypotheses.max_hypotheses = p.get_int("hypotheses");
   o.score.frustum_weight = p.get_double("frustum-weight");
   o.guided.refine = !p.has("no-guided");
+  o.seed = std::uint64_t(p.get_int("ransac-seed"));
   o.focal_hypotheses = p.get_int("focal-hypotheses");
   o.patches_per_group = p.get_int("patches-per-group");
   o.prior.enabled = !p.has("no-camera-prior");
