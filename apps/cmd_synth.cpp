@@ -13,6 +13,7 @@
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/io/dataset.hpp"
 #include "trafficloc/sim/dataset_generator.hpp"
+#include "trafficloc/sim/look.hpp"
 #include "trafficloc/sim/preview.hpp"
 #include "trafficloc/sim/world_style.hpp"
 
@@ -61,6 +62,19 @@ void remove_partial_dataset(const fs::path& root, const std::optional<fs::path>&
   }
 }
 
+std::vector<std::string> look_names() {
+  std::vector<std::string> v;
+  for (const sim::Look& l : sim::looks()) v.push_back(l.name);
+  return v;
+}
+
+std::string look_help() {
+  std::string h = "how the scenes are rendered (same geometry, poses and maps):";
+  for (const sim::Look& l : sim::looks()) h += " " + l.name + " (" + l.description + ");";
+  h.back() = '.';
+  return h;
+}
+
 int run_synth(const Args& args) {
   ArgParser p(
       "trafficloc synth --out DIR [--preset small|paper] [options]\n"
@@ -73,12 +87,14 @@ int run_synth(const Args& args) {
        integer_option("seed", "global seed", "1", 0, std::numeric_limits<long long>::max()),
        {"resolution", "image size WIDTHxHEIGHT (the paper: 1920x1080)", true, "512x288"},
        integer_option("threads", "worker threads", "2", 1, 256),
+       choice_option("look", look_help(), "clear", look_names()),
        flag_option("no-depth", "do not write depth images"),
        flag_option("overwrite", "replace an existing dataset folder"),
        flag_option("resume", "continue an interrupted run, keeping finished intersections"),
        integer_option("max-intersections", "stop after generating this many intersections (resume later; -1: all)",
                       "-1", -1),
-       {"only", "comma-separated intersection names: generate only these (the rest can follow with --resume)", true, ""},
+       {"only", "comma-separated intersection names: generate only these (the rest can follow with --resume)", true,
+        ""},
        flag_option("quiet", "no progress lines")});
   if (!p.parse(args)) return 0;
   const std::string out = p.get("out");
@@ -90,6 +106,7 @@ int run_synth(const Args& args) {
   settings.height = int(size[1]);
   settings.threads = p.get_int("threads");
   settings.depth = !p.has("no-depth");
+  settings.look = p.get("look");
   sim::GenerateOptions options;
   options.overwrite = p.has("overwrite");
   options.resume = p.has("resume");

@@ -57,6 +57,10 @@ int run_train(const Args& args) {
        number_option("max-rotation", "largest random z-rotation of the tiles, degrees", "360", 0, 360),
        flag_option("no-augment", "no crop / rotation / shift / colour augmentation"),
        flag_option("no-colour-jitter", "no colour jitter (brightness, contrast, saturation 0.2, hue 0.1)"),
+       flag_option(
+           "camera-effects",
+           "also blur (sigma 0.3-1.5 px), add noise (1-5 levels) and JPEG-compress (quality 30-90) the training "
+           "images, each with probability 0.5 (beyond the paper)"),
        integer_option("val-every", "validate after each epoch on every K-th held-out image (0: no validation)", "32",
                       0),
        {"init", "start from the weights of this model file (same preset) instead of the seed", true, ""},
@@ -100,6 +104,7 @@ int run_train(const Args& args) {
   o.sampling.max_rotation_deg = p.get_double("max-rotation");
   o.sampling.augment = !p.has("no-augment");
   o.sampling.colour_jitter = !p.has("no-colour-jitter");
+  o.sampling.camera_effects = p.has("camera-effects");
   o.resume = p.has("resume");
   o.init = p.get("init");
   o.quiet = p.has("quiet");

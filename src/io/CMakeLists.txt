@@ -1,7 +1,7 @@
 # Two modules: image_io (image files and resizing, OpenCV: the edge runtime links it) and io
 # (datasets: their index, records and maps, which need the point cloud readers).
 trafficloc_add_module(image_io
-  SOURCES image_io.cpp image_resize.cpp
+  SOURCES image_io.cpp image_resize.cpp camera_effects.cpp
   PUBLIC_LIBS Eigen3::Eigen trafficloc::core
   PRIVATE_LIBS opencv_core opencv_imgproc opencv_imgcodecs)
 trafficloc_add_module(io

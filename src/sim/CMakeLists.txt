@@ -14,6 +14,7 @@ trafficloc_add_module(sim
     ray_caster.cpp
     shading.cpp
     renderer.cpp
+    look.cpp
     lidar.cpp
     capture_protocol.cpp
     tile_association.cpp

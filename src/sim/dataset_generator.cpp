@@ -11,9 +11,10 @@
 
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/geometry/point_cloud_io.hpp"
+#include "trafficloc/geometry/voxel_downsample.hpp"
 #include "trafficloc/io/image.hpp"
 #include "trafficloc/sim/intersection_scene.hpp"
-#include "trafficloc/geometry/voxel_downsample.hpp"
+#include "trafficloc/sim/look.hpp"
 #include "trafficloc/sim/random.hpp"
 #include "trafficloc/sim/ray_caster.hpp"
 #include "trafficloc/sim/renderer.hpp"
@@ -107,6 +108,9 @@ std::string settings_json(const GeneratorSettings& s) {
                 {"min_fraction", s.association.min_fraction},
                 {"max_points_per_tile", s.association.max_points_per_tile}};
   j["depth"] = s.depth;
+  // Only a look other than the default is written, so that datasets made before looks existed
+  // keep their settings (and can be resumed).
+  if (s.look != "clear") j["look"] = s.look;
   json inter = json::array();
   for (const auto& i : s.intersections) {
     json splits = json::array();
@@ -166,8 +170,8 @@ io::IntersectionRecord generate_intersection(const std::string& folder, const In
   // The images, one capture group (same moment, same traffic) at a time; the images of a group
   // are rendered in parallel, each on one thread, so the result does not depend on scheduling.
   const Intrinsics K = Intrinsics::from_hfov(settings.width, settings.height, settings.hfov_deg * M_PI / 180.0);
-  Lighting lighting;
-  lighting.sun_direction = scene.sun_direction;
+  const Look& look = look_named(settings.look);
+  const Lighting lighting = lighting_for(look, scene.sun_direction);
   std::vector<Intrinsics> Ks;
   std::vector<Pose> poses;
   for (Split split : spec.splits) {
@@ -187,7 +191,9 @@ io::IntersectionRecord generate_intersection(const std::string& folder, const In
           const CameraView& v = views[i];
           RenderOptions opt;
           opt.threads = 1;
-          const RenderedView out = render_view(image_world, K, v.T_cam_world, lighting, opt);
+          RenderedView out = render_view(image_world, K, v.T_cam_world, lighting, opt);
+          apply_camera_effects(out.image, look.camera,
+                               derive_seed(spec.seed, {12, static_cast<std::uint64_t>(split), std::uint64_t(v.index)}));
           char name[64];
           std::snprintf(name, sizeof name, "%s_%04d.png", split_name(split), v.index);
           io::ImageRecord r;
@@ -261,6 +267,7 @@ GenerationReport generate_dataset(const std::string& root_str, const GeneratorSe
     TL_CHECK(known, "preset " << settings.preset << " has no intersection named '" << name << "'");
   }
   const fs::path root(root_str);
+  look_named(settings.look);  // an unknown look fails before anything is written
   const std::string settings_text = settings_json(settings);
   const fs::path index_path = root / "dataset.json";
   const bool exists_non_empty = fs::exists(root) && !fs::is_empty(root);

@@ -50,32 +50,34 @@ struct Scene {
 
 std::string options_json(const TrainOptions& o) {
   const LossSwitches& s = o.losses;
-  return json{{"data", o.data},
-              {"init", o.init},
-              {"epochs", o.epochs},
-              {"images_per_tile", o.images_per_tile},
-              {"max_intersections", o.max_intersections},
-              {"lr", o.lr},
-              {"lr_halve_every", o.lr_halve_every},
-              {"warmup_steps", o.warmup_steps},
-              {"weight_decay", o.weight_decay},
-              {"clip_grad_norm", o.clip_grad_norm},
-              {"seed", o.seed},
-              {"validation_every_groups", o.validation_every_groups},
-              {"augment", o.sampling.augment},
-              {"min_crop_scale", o.sampling.min_crop_scale},
-              {"colour_jitter", o.sampling.colour_jitter},
-              {"losses",
-               {{"gal", s.gal},
-                {"gal_variant", s.gal_variant == GalVariant::bce ? "bce" : "l1"},
-                {"frustum", s.frustum},
-                {"icl", s.icl},
-                {"dta", s.dta},
-                {"fine", s.fine},
-                {"pairs", s.pairs},
-                {"coarse_ce", s.coarse_ce}}},
-              {"max_rotation_deg", o.sampling.max_rotation_deg}}
-      .dump();
+  json j{{"data", o.data},
+         {"init", o.init},
+         {"epochs", o.epochs},
+         {"images_per_tile", o.images_per_tile},
+         {"max_intersections", o.max_intersections},
+         {"lr", o.lr},
+         {"lr_halve_every", o.lr_halve_every},
+         {"warmup_steps", o.warmup_steps},
+         {"weight_decay", o.weight_decay},
+         {"clip_grad_norm", o.clip_grad_norm},
+         {"seed", o.seed},
+         {"validation_every_groups", o.validation_every_groups},
+         {"augment", o.sampling.augment},
+         {"min_crop_scale", o.sampling.min_crop_scale},
+         {"colour_jitter", o.sampling.colour_jitter},
+         {"losses",
+          {{"gal", s.gal},
+           {"gal_variant", s.gal_variant == GalVariant::bce ? "bce" : "l1"},
+           {"frustum", s.frustum},
+           {"icl", s.icl},
+           {"dta", s.dta},
+           {"fine", s.fine},
+           {"pairs", s.pairs},
+           {"coarse_ce", s.coarse_ce}}},
+         {"max_rotation_deg", o.sampling.max_rotation_deg}};
+  // Only when on, so that runs started before the option existed keep their settings.
+  if (o.sampling.camera_effects) j["camera_effects"] = true;
+  return j.dump();
 }
 
 // A resumed run continues from its checkpoint's step: rows that a killed run logged after it

@@ -32,6 +32,9 @@ TrainingSample make_training_sample(const model::ModelConfig& config, const RgbI
   s.K = resize_intrinsics(crop_intrinsics(K, x0, y0, cw, ch), config.image_width, config.image_height);
   if (options.augment && options.colour_jitter)
     apply_colour_jitter(s.image, random_colour_jitter(options.colour, seed ^ 0xC010u));
+  // After the colour: the camera sees the scene's colours, then blurs, adds noise, compresses.
+  if (options.augment && options.camera_effects)
+    apply_camera_effects(s.image, random_camera_effects(options.camera, seed ^ 0xCA3Eu), seed ^ 0xCA3Full);
   DepthMap net_depth;
   if (depth) net_depth = crop_resize(*depth, x0, y0, cw, ch, config.image_width, config.image_height);
 

@@ -6,5 +6,6 @@ trafficloc_add_test(test_sim
     test_renderer.cpp
     test_tile_association.cpp
     test_generator.cpp
-  LIBS trafficloc::sim trafficloc::io trafficloc::geometry
+    test_look.cpp
+  LIBS trafficloc::sim trafficloc::io trafficloc::geometry nlohmann_json::nlohmann_json
   LABELS sim)

@@ -5,6 +5,7 @@
 #include <random>
 
 #include "trafficloc/core/error.hpp"
+#include "trafficloc/train/camera_augmentation.hpp"
 #include "trafficloc/train/colour_jitter.hpp"
 
 namespace trafficloc::train {
@@ -86,6 +87,37 @@ TEST(ColourJitter, RandomFactorsStayInRangeAndRepeatWithTheSeed) {
   bad = {};
   bad.contrast = -0.1;
   EXPECT_THROW(random_colour_jitter(bad, 1), Error);
+}
+
+TEST(CameraAugmentation, ProbabilitiesRangesAndSeeds) {
+  CameraAugmentationOptions o;
+  o.probability = 0;
+  EXPECT_FALSE(random_camera_effects(o, 3).any());
+  o.probability = 1;
+  for (std::uint64_t seed = 0; seed < 50; ++seed) {
+    const CameraEffects e = random_camera_effects(o, seed);
+    EXPECT_GE(e.blur_sigma, o.blur_min);
+    EXPECT_LE(e.blur_sigma, o.blur_max);
+    EXPECT_GE(e.noise_sigma, o.noise_min);
+    EXPECT_LE(e.noise_sigma, o.noise_max);
+    EXPECT_GE(e.jpeg_quality, o.jpeg_min);
+    EXPECT_LE(e.jpeg_quality, o.jpeg_max);
+  }
+  o.probability = 0.5;
+  int blurred = 0, noisy = 0, compressed = 0;
+  for (std::uint64_t seed = 0; seed < 2000; ++seed) {
+    const CameraEffects e = random_camera_effects(o, seed);
+    blurred += e.blur_sigma > 0, noisy += e.noise_sigma > 0, compressed += e.jpeg_quality > 0;
+  }
+  for (int n : {blurred, noisy, compressed}) EXPECT_NEAR(n, 1000, 120);  // 5 standard deviations
+  const CameraEffects a = random_camera_effects(o, 11), b = random_camera_effects(o, 11);
+  EXPECT_EQ(a.blur_sigma, b.blur_sigma);
+  EXPECT_EQ(a.noise_sigma, b.noise_sigma);
+  EXPECT_EQ(a.jpeg_quality, b.jpeg_quality);
+  o.probability = 1.5;
+  EXPECT_THROW(random_camera_effects(o, 1), Error);
+  o.probability = 0.5, o.jpeg_max = 101;
+  EXPECT_THROW(random_camera_effects(o, 1), Error);
 }
 
 }  // namespace

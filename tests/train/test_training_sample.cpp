@@ -3,10 +3,11 @@
 // much with the random crop, rotation and shift as without them.
 #include <gtest/gtest.h>
 
-#include "train_fixture.hpp"
+#include "trafficloc/core/error.hpp"
 #include "trafficloc/geometry/projection.hpp"
 #include "trafficloc/io/dataset.hpp"
 #include "trafficloc/train/training_sample.hpp"
+#include "train_fixture.hpp"
 
 namespace trafficloc::train {
 namespace {
@@ -25,25 +26,43 @@ double surface_agreement(const TrainingSample& s, const DepthMap& depth) {
   return in ? double(agree) / double(in) : 0.0;
 }
 
-TEST(TrainingSample, AugmentationKeepsImageAndPointsConsistent) {
+// The first tile of old_town_02 in the small dataset and its first associated image.
+struct FirstTilePair {
+  io::IntersectionRecord rec;
+  PointCloud map;
+  Tile tile;
+  int img = 0;
+  RgbImage image;
+  DepthMap depth;
+};
+
+FirstTilePair first_tile_pair() {
   io::Dataset data(test::small_dataset());
-  const io::IntersectionRecord rec = data.intersection("old_town_02");
-  const PointCloud map = data.map(rec);
-  const auto tiles = make_tiles(map);
-  const io::TileRecord& tr = rec.tiles.front();
+  FirstTilePair p;
+  p.rec = data.intersection("old_town_02");
+  p.map = data.map(p.rec);
+  const auto tiles = make_tiles(p.map);
+  const io::TileRecord& tr = p.rec.tiles.front();
   const Tile* tile = find_tile(tiles, tr.min_corner);
-  ASSERT_TRUE(tile && !tr.images.empty());
-  const int img = tr.images.front();
-  const RgbImage image = data.image(rec, img);
-  const DepthMap depth = data.depth(rec, img);
+  TL_CHECK(tile && !tr.images.empty(), "the small dataset's first tile has no image");
+  p.tile = *tile;
+  p.img = tr.images.front();
+  p.image = data.image(p.rec, p.img);
+  p.depth = data.depth(p.rec, p.img);
+  return p;
+}
+
+TEST(TrainingSample, AugmentationKeepsImageAndPointsConsistent) {
+  const FirstTilePair pair = first_tile_pair();
+  const auto& [rec, map, tile, img, image, depth] = pair;
   const model::ModelConfig cfg = test::tiny_config();
   for (bool augment : {false, true}) {
     SampleOptions so;
     so.augment = augment;
     so.min_crop_scale = 0.6;
     for (std::uint64_t seed : {1, 2, 3}) {
-      const TrainingSample s = make_training_sample(cfg, image, &depth, rec.images[img].K, rec.images[img].T_cam_world,
-                                                   map, *tile, so, seed);
+      const TrainingSample s =
+          make_training_sample(cfg, image, &depth, rec.images[img].K, rec.images[img].T_cam_world, map, tile, so, seed);
       EXPECT_EQ(s.image.width, cfg.image_width);
       EXPECT_EQ(s.image.height, cfg.image_height);
       // The depth image through the same crop and resize as the image.
@@ -56,6 +75,26 @@ TEST(TrainingSample, AugmentationKeepsImageAndPointsConsistent) {
       EXPECT_FALSE(s.visible.empty());
     }
   }
+}
+
+// Camera effects change the pixels and nothing else of the sample: the same crop, intrinsics,
+// points and labels as without them.
+TEST(TrainingSample, CameraEffectsChangeOnlyThePixels) {
+  const FirstTilePair pair = first_tile_pair();
+  const auto& [rec, map, tile, img, image, depth] = pair;
+  SampleOptions plain, effects;
+  effects.camera_effects = true;
+  effects.camera.probability = 1;
+  const model::ModelConfig cfg = test::tiny_config();
+  const auto& K = rec.images[img].K;
+  const auto& T = rec.images[img].T_cam_world;
+  const TrainingSample a = make_training_sample(cfg, image, &depth, K, T, map, tile, plain, 4),
+                       b = make_training_sample(cfg, image, &depth, K, T, map, tile, effects, 4);
+  EXPECT_NE(a.image.rgb, b.image.rgb);
+  EXPECT_EQ(a.K.fx, b.K.fx);
+  EXPECT_EQ(a.tile.points, b.tile.points);
+  EXPECT_EQ(a.in_frustum, b.in_frustum);
+  ASSERT_EQ(a.visible.size(), b.visible.size());
 }
 
 // GAL labels only for the groups the camera sees (in the frustum and not behind the depth image):

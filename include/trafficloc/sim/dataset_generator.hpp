@@ -40,6 +40,7 @@ struct GeneratorSettings {
   TilingOptions tiling;
   AssociationOptions association;
   bool depth = true;
+  std::string look = "clear";  // a looks() name (look.hpp): lighting and camera effects
   int threads = 2;
   std::vector<IntersectionSpec> intersections;
 };

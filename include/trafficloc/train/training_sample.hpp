@@ -17,6 +17,7 @@
 #include "trafficloc/model/config.hpp"
 #include "trafficloc/model/network_input.hpp"
 #include "trafficloc/model/point_encoder.hpp"
+#include "trafficloc/train/camera_augmentation.hpp"
 #include "trafficloc/train/colour_jitter.hpp"
 
 namespace trafficloc::train {
@@ -28,6 +29,8 @@ struct SampleOptions {
   double max_shift = 0.1;  // normalised units
   bool colour_jitter = true;  // with augment
   ColourJitterOptions colour;
+  bool camera_effects = false;  // with augment: random blur, noise and JPEG (beyond the paper)
+  CameraAugmentationOptions camera;
 };
 
 struct TrainingSample {
