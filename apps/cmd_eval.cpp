@@ -127,6 +127,10 @@ int run_eval(const Args& args) {
       md += "\n**Split " + r.summary.split + " is incomplete**: missing from the dataset: " + joined(r.missing) + "\n";
   const std::vector<localize::CameraGroup> cameras = localize::camera_groups(results);
   md += "\nBy camera height and pitch:\n\n" + localize::camera_groups_markdown(cameras);
+  md +=
+      "\nThe back-end against its floor: Levenberg-Marquardt from the true pose on the matches within the inlier "
+      "threshold of their true projection (the best pose the matches support):\n\n" +
+      localize::pose_floor_markdown(results);
   std::string settings = format(
       "top-tiles %d, frustum-threshold %g, min-groups %d, reprojection-threshold %g, sampling %s, final-solve %s",
       lo.top_tiles, lo.frustum_threshold, lo.min_groups, lo.reprojection_threshold, p.get("sampling").c_str(),
@@ -146,7 +150,8 @@ int run_eval(const Args& args) {
     write_text(staged.at("results.md"), md);
     nlohmann::json j = nlohmann::json::parse(results_table_json(summaries));
     nlohmann::json extra = nlohmann::json::array();
-    for (const auto& r : results)
+    for (const auto& r : results) {
+      const localize::FloorSummary floor = localize::summarise_floor(r);
       extra.push_back({{"split", r.summary.split},
                        {"runtime_ms", r.mean_runtime_ms},
                        {"missing_intersections", r.missing},
@@ -155,7 +160,14 @@ int run_eval(const Args& args) {
                          {"flagged", r.verdict.flagged},
                          {"precision", r.verdict.precision()},
                          {"recall", r.verdict.recall()}}},
-                       {"oracle_registered", r.oracle_registered}});
+                       {"oracle_registered", r.oracle_registered},
+                       {"floor",
+                        {{"median_right_matches", floor.median_right_matches},
+                         {"right_share_of_inliers", floor.right_share_of_inliers},
+                         {"registration_recall", floor.floor.registration_recall},
+                         {"median_rre_euler_deg", floor.floor.rre_euler_deg.median},
+                         {"median_rte_m", floor.floor.rte_m.median}}}});
+    }
     nlohmann::json camera_rows = nlohmann::json::array();
     for (const auto& g : cameras)
       camera_rows.push_back({{"split", g.summary.split}, {"camera_height_m", g.height_m}, {"camera_pitch_deg", g.pitch_deg},

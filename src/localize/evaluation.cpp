@@ -143,6 +143,7 @@ EvalResult evaluate(const model::TrafficLocNet& net, const EvalOptions& o) {
       if (loc.hypotheses.empty() && ires.errors)
         any_registered = ires.errors->rre_euler_deg <= recall.max_rre_deg && ires.errors->rte_m <= recall.max_rte_m;
       r.oracle_registered += any_registered;
+      ires.floor = pose_floor(loc, ir.T_cam_world, ir.K, pnp_threshold_px(lo, image.width));
       ires.verdict = loc.verdict;
       ires.inliers = int(loc.pose.inlier_count());
       ires.matches = int(loc.matches_all.pixels.size());
@@ -196,6 +197,40 @@ std::string camera_groups_markdown(const std::vector<CameraGroup>& groups) {
   return md.str();
 }
 
+FloorSummary summarise_floor(const EvalResult& r) {
+  std::vector<std::optional<PoseErrors>> floors;
+  std::vector<int> right;
+  long right_inliers = 0, inliers = 0;
+  for (const ImageResult& im : r.images) {
+    floors.push_back(im.floor.floor);
+    right.push_back(im.floor.right_matches);
+    right_inliers += im.floor.right_inliers;
+    inliers += im.floor.inliers;
+  }
+  FloorSummary out;
+  out.floor = summarise_split(r.summary.split, floors);
+  if (!right.empty()) {
+    std::nth_element(right.begin(), right.begin() + std::ptrdiff_t(right.size() / 2), right.end());
+    out.median_right_matches = right[right.size() / 2];
+  }
+  out.right_share_of_inliers = inliers ? double(right_inliers) / double(inliers) : 0.0;
+  return out;
+}
+
+std::string pose_floor_markdown(const std::vector<EvalResult>& results) {
+  std::ostringstream md;
+  md << "| split | images | median right matches | right share of the inliers (%) | floor RR (%) | floor median RRE "
+        "euler (deg) | floor median RTE (m) |\n|---|---:|---:|---:|---:|---:|---:|\n";
+  for (const EvalResult& r : results) {
+    const FloorSummary f = summarise_floor(r);
+    const SplitSummary& s = f.floor;
+    md << "| " << s.split << " | " << s.images << " | " << f.median_right_matches << " | "
+       << format_fixed(100 * f.right_share_of_inliers, 1) << " | " << format_fixed(100 * s.registration_recall, 1)
+       << " | " << format_fixed(s.rre_euler_deg.median, 2) << " | " << format_fixed(s.rte_m.median, 2) << " |\n";
+  }
+  return md.str();
+}
+
 namespace {
 // The header line and the rows `write_rows` writes, to a CSV file; throws when it cannot.
 template <typename Rows>
@@ -212,7 +247,7 @@ void write_image_csv(const std::string& path, const std::vector<ImageResult>& im
   const char* header =
       "intersection,image,ok,rre_euler_deg,rre_geodesic_deg,rte_m,centre_error_m,verdict,inliers,matches,tiles,"
       "focal,focal_gt,image_encoder_ms,tiles_ms,pose_ms,total_ms,camera_height_m,camera_pitch_deg,"
-      "score,similarity,score_margin,guided_rounds";
+      "score,similarity,score_margin,guided_rounds,right_matches,right_inliers,floor_rre_euler_deg,floor_rte_m";
   write_csv(path, header, [&](std::ofstream& f) {
     for (const ImageResult& r : images) {
       f << r.intersection << ',' << r.image << ',' << (r.errors ? 1 : 0) << ',';
@@ -225,7 +260,12 @@ void write_image_csv(const std::string& path, const std::vector<ImageResult>& im
       for (std::size_t i = 0; i < r.tiles.size(); ++i) f << (i ? " " : "") << r.tiles[i];
       f << ',' << r.focal << ',' << r.focal_gt << ',' << r.times.image_encoder_ms << ',' << r.times.tiles_ms << ','
         << r.times.pose_ms << ',' << r.times.total_ms << ',' << r.camera_height_m << ',' << r.camera_pitch_deg << ','
-        << r.score.total << ',' << r.score.similarity << ',' << r.score_margin << ',' << r.guided_rounds << '\n';
+        << r.score.total << ',' << r.score.similarity << ',' << r.score_margin << ',' << r.guided_rounds << ','
+        << r.floor.right_matches << ',' << r.floor.right_inliers << ',';
+      if (r.floor.floor)
+        f << r.floor.floor->rre_euler_deg << ',' << r.floor.floor->rte_m << '\n';
+      else
+        f << ",\n";
     }
   });
 }

@@ -134,6 +134,10 @@ Verdict verdict_of_hypothesis(const PoseHypothesis& chosen, double margin, const
                            std::to_string(chosen.pose.inlier_count()) + " inliers among the network's matches"};
 }
 
+double pnp_threshold_px(const LocalizeOptions& options, int width) {
+  return options.reprojection_threshold > 0 ? options.reprojection_threshold : std::max(3.0, 0.01 * width);
+}
+
 bool camera_inside_map(const Eigen::Vector3d& centre, const PreparedMap& map, double margin) {
   for (const Tile& t : map.tiles) {
     const Eigen::Vector3d lo = t.min_corner.cast<double>().array() - margin, hi = lo.array() + t.size + 2 * margin;
@@ -305,7 +309,7 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
 
   t0 = std::chrono::steady_clock::now();
   PnpOptions pnp;
-  pnp.reprojection_threshold = o.reprojection_threshold > 0 ? o.reprojection_threshold : std::max(3.0, 0.01 * image.width);
+  pnp.reprojection_threshold = pnp_threshold_px(o, image.width);
   pnp.seed = o.seed;
   if (o.prior.enabled)
     pnp.admissible = [&](const Pose& T) { return camera_prior_violation(o.prior, T, &map.ground).empty(); };

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "trafficloc/localize/localizer.hpp"
+#include "trafficloc/localize/pose_floor.hpp"
 #include "trafficloc/pose/metrics.hpp"
 
 namespace trafficloc::localize {
@@ -56,6 +57,7 @@ struct ImageResult {
   double score_margin = 0;                   // Localization::score_margin
   int guided_rounds = 0;
   std::vector<HypothesisResult> hypotheses;  // best score first; [0] is the chosen pose
+  PoseFloor floor;                           // what the matches allow at best (pose_floor.hpp)
 };
 
 struct VerdictQuality {
@@ -102,6 +104,17 @@ struct CameraGroup {
 };
 std::vector<CameraGroup> camera_groups(const std::vector<EvalResult>& results, const RecallThresholds& thresholds = {});
 std::string camera_groups_markdown(const std::vector<CameraGroup>& groups);
+
+// A split's back-end against its floor (pose_floor.hpp): the matches that are right, the share
+// of the final inliers that are right, and the summary of the floor poses (an image with fewer
+// than 6 right matches has no floor pose and counts as not registered).
+struct FloorSummary {
+  int median_right_matches = 0;
+  double right_share_of_inliers = 0;  // over all images' inliers together
+  SplitSummary floor;
+};
+FloorSummary summarise_floor(const EvalResult& result);
+std::string pose_floor_markdown(const std::vector<EvalResult>& results);
 
 // Per-image CSV and a CDF plot (RRE and RTE) of one or more splits.
 void write_image_csv(const std::string& path, const std::vector<ImageResult>& images);

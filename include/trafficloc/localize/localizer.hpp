@@ -159,6 +159,10 @@ Localization localize(const model::TrafficLocNet& net, const RgbImage& image, co
 // to another image size or put the principal point outside the image.
 void check_intrinsics(const Intrinsics& K, int width, int height);
 
+// The PnP inlier threshold (pixels) for an image `width` pixels wide: the option, or 1 % of the
+// width and at least 3 px.
+double pnp_threshold_px(const LocalizeOptions& options, int width);
+
 // The camera centre lies within `margin` metres of one of the map's tiles (boxes).
 bool camera_inside_map(const Eigen::Vector3d& centre, const PreparedMap& map, double margin);
 
