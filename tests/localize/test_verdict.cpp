@@ -30,18 +30,19 @@ PoseHypothesis hypothesis_with(int network_inliers, double similarity, int group
 }
 
 TEST(Verdict, ScoredHypothesesNeedAMarginOverOtherCameraPoses) {
-  const VerdictThresholds t;                            // ok: margin >= 15, >= 0.3 per group, >= 8 network inliers
+  const VerdictThresholds t;                            // ok: margin >= 3, >= 0.3 per group, >= 8 network inliers
   const PoseEstimate final_pose = pose_with(150, 2.0);  // guided re-matching: many inliers
   const PoseHypothesis strong = hypothesis_with(12, 60, 100);
-  EXPECT_EQ(verdict_of_hypothesis(strong, 2.0, final_pose, 512).label, "ok");
+  EXPECT_EQ(verdict_of_hypothesis(strong, 4.0, final_pose, 512).label, "ok");
+  EXPECT_EQ(verdict_of_hypothesis(strong, t.ok_score_margin, final_pose, 512).label, "ok");  // at the threshold
   const Verdict ambiguous = verdict_of_hypothesis(strong, 0.3, final_pose, 512);
   EXPECT_EQ(ambiguous.label, "failed");
   EXPECT_NE(ambiguous.reason.find("score margin 0.30"), std::string::npos) << ambiguous.reason;
-  EXPECT_EQ(verdict_of_hypothesis(strong, 1.0, final_pose, 512).label, "uncertain");
-  EXPECT_EQ(verdict_of_hypothesis(hypothesis_with(12, 10, 100), 2.0, final_pose, 512).label, "uncertain");
-  EXPECT_EQ(verdict_of_hypothesis(hypothesis_with(6, 60, 100), 2.0, final_pose, 512).label, "uncertain");
-  EXPECT_EQ(verdict_of_hypothesis(strong, 2.0, pose_with(150, 30.0), 512).label, "failed");  // reprojection
-  EXPECT_EQ(verdict_of_hypothesis(strong, 2.0, PoseEstimate{}, 512).label, "failed");
+  EXPECT_EQ(verdict_of_hypothesis(strong, 2.0, final_pose, 512).label, "uncertain");
+  EXPECT_EQ(verdict_of_hypothesis(hypothesis_with(12, 25, 100), 4.0, final_pose, 512).label, "uncertain");
+  EXPECT_EQ(verdict_of_hypothesis(hypothesis_with(6, 60, 100), 4.0, final_pose, 512).label, "uncertain");
+  EXPECT_EQ(verdict_of_hypothesis(strong, 4.0, pose_with(150, 30.0), 512).label, "failed");  // reprojection
+  EXPECT_EQ(verdict_of_hypothesis(strong, 4.0, PoseEstimate{}, 512).label, "failed");
   // The thresholds come from the options.
   VerdictThresholds lenient = t;
   lenient.ok_score_margin = 0.8;

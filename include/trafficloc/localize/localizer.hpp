@@ -60,9 +60,10 @@ struct VerdictThresholds {
   double ok_median_reprojection = 0.006;         // of the image width (3.1 px at 512)
   double uncertain_median_reprojection = 0.012;  // above: failed
   // PoseChoice::score, where the hypotheses' evidence decides (guided re-matching's inliers
-  // gather near any pose and do not count). Chosen on val (docs/accuracy.md).
-  double ok_score_margin = 1.5;          // over the best other camera pose (Localization::score_margin)
-  double ok_similarity_per_group = 0.2;  // coarse probability per group the pose puts in the image
+  // gather near any pose and do not count). Chosen for the shipped model on val and on unseen
+  // scenes (docs/accuracy.md): a better matcher widens the margins of right poses.
+  double ok_score_margin = 3.0;          // over the best other camera pose (Localization::score_margin)
+  double ok_similarity_per_group = 0.3;  // coarse probability per group the pose puts in the image
   int ok_network_inliers = 8;            // inliers among the network's own matches
   double failed_score_margin = 0.5;      // below: another pose explains the evidence as well
 };
