@@ -61,6 +61,9 @@ int run_train(const Args& args) {
            "camera-effects",
            "also blur (sigma 0.3-1.5 px), add noise (1-5 levels) and JPEG-compress (quality 30-90) the training "
            "images, each with probability 0.5 (beyond the paper)"),
+       flag_option("fine-context",
+                   "feed the fused image tokens top-down into the fine map (a model option, beyond the paper; its "
+                   "head starts at zero, so an --init model without it matches as before until it trains)"),
        integer_option("val-every", "validate after each epoch on every K-th held-out image (0: no validation)", "32",
                       0),
        {"init", "start from the weights of this model file (same preset) instead of the seed", true, ""},
@@ -75,6 +78,7 @@ int run_train(const Args& args) {
   o.model = model::model_preset(p.get("preset"));
   if (!p.get("backbone").empty()) o.model.backbone = p.get("backbone");
   if (p.has("unfreeze-backbone")) o.model.freeze_backbone = false;
+  if (p.has("fine-context")) o.model.fine_context = true;
   try {
     model::validate(o.model);
   } catch (const Error& e) {  // a backbone the preset cannot take

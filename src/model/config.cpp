@@ -87,6 +87,7 @@ std::string to_json(const ModelConfig& c) {
       {"point_channels", c.point_channels}, {"local_layers", c.local_layers}, {"dim", c.dim},
       {"heads", c.heads}, {"fusion_blocks", c.fusion_blocks}, {"mlp_ratio", c.mlp_ratio},
       {"coarse_temperature", c.coarse_temperature}, {"fine_temperature", c.fine_temperature}};
+  if (c.fine_context) j["fine_context"] = true;  // only when on: older configs stay byte-identical
   return j.dump();
 }
 
@@ -142,6 +143,10 @@ ModelConfig model_config_from_json(const std::string& text) {
     c.mlp_ratio = integer("mlp_ratio");
     c.coarse_temperature = number("coarse_temperature");
     c.fine_temperature = number("fine_temperature");
+    if (j.contains("fine_context")) {
+      TL_CHECK(j.at("fine_context").is_boolean(), "model config: 'fine_context' is not true or false");
+      c.fine_context = j.at("fine_context").get<bool>();
+    }
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("model config: ") + e.what());
   }

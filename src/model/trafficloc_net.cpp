@@ -16,6 +16,9 @@ TrafficLocNet::TrafficLocNet(const nn::Scope& s, const ModelConfig& c)
       point_coarse_head(child("point_coarse_head"), c.dim, c.dim),
       image_coarse_head(child("image_coarse_head"), c.dim, c.dim, false),
       point_fine_head(child("point_fine_head"), c.dim + c.point_channels, c.fine_channels) {
+  if (c.fine_context)
+    fine_context_head =
+        std::make_unique<nn::Linear>(child("fine_context_head"), c.dim, c.fine_channels, true, nn::Init::constant(0.f));
   const std::vector<float> pe = patch_positional_encoding(c.grid_cols(), c.grid_rows(), c.dim);
   buffer(patch_encoding, "patch_encoding", Tensor::from_host(backend(), {c.patches(), c.dim}, std::span<const float>(pe)));
   // The heads stay f32 under fp16 storage: their outputs are ranked, thresholded and
@@ -23,6 +26,7 @@ TrafficLocNet::TrafficLocNet(const nn::Scope& s, const ModelConfig& c)
   for (nn::Module* head : std::initializer_list<nn::Module*>{&frustum_hidden, &frustum_out, &point_coarse_head,
                                                              &image_coarse_head, &point_fine_head})
     head->keep_f32_storage();
+  if (fine_context_head) fine_context_head->keep_f32_storage();  // added to the f32 fine map
 }
 
 EncodedImage TrafficLocNet::encode_image(const Tensor& image) const {
@@ -60,6 +64,7 @@ TileOutput TrafficLocNet::match_tile(const EncodedImage& image, const TileInput&
   out.similarity = matmul(out.point_coarse, out.image_coarse);
   std::vector<int32_t> centre_rows(tile.groups.centre_indices.begin(), tile.groups.centre_indices.end());
   out.point_fine = l2_normalize(point_fine_head(concat_columns(pts, gather_rows(pf.points, centre_rows))), 1);
+  if (fine_context_head) out.image_fine_context = (*fine_context_head)(img);
   out.logits_i2p = fused.logits_i2p;
   out.logits_p2i = fused.logits_p2i;
   return out;
@@ -83,7 +88,17 @@ Tensor TrafficLocNet::fine_logits(const EncodedImage& image, const TileOutput& t
       for (int c = 0; c < w; ++c)
         cell_rows[std::size_t((r * w + c) * k + i)] = int32_t(int64_t(tl.y() + r) * fw + tl.x() + c);
   }
-  const Tensor window_features = reshape(gather_rows(image.fine_map, cell_rows), {cells, k, channels});
+  Tensor cell_features = gather_rows(image.fine_map, cell_rows);
+  if (fine_context_head) {
+    // Each cell gets its patch's context, and is unit length again.
+    TL_CHECK(tile.image_fine_context.defined(), "fine matching: the tile was matched without the fine context");
+    const int per_patch = config.patch_stride / config.fine_stride, gc = config.grid_cols();
+    std::vector<int32_t> patch_rows(cell_rows.size());
+    for (std::size_t r = 0; r < cell_rows.size(); ++r)
+      patch_rows[r] = (cell_rows[r] / fw / per_patch) * gc + (cell_rows[r] % fw) / per_patch;
+    cell_features = l2_normalize(add(cell_features, gather_rows(tile.image_fine_context, patch_rows)), 1);
+  }
+  const Tensor window_features = reshape(cell_features, {cells, k, channels});
   const Tensor dots = sum(mul(window_features, gather_rows(tile.point_fine, rows)), 2);  // (cells, k)
   return scale(reshape(transpose(dots, 0, 1), {k, w, w}), 1.f / config.fine_temperature);
 }

@@ -1,5 +1,6 @@
 #include "trafficloc/nn/layers.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "trafficloc/core/error.hpp"
@@ -9,10 +10,12 @@ namespace trafficloc::nn {
 
 using namespace tensor;
 
+Linear::Linear(const Scope& s, int64_t in, int64_t out, bool with_bias)
+    : Linear(s, in, out, with_bias, Init::uniform(1.f / std::sqrt(float(std::max<int64_t>(in, 1))))) {}
 
-Linear::Linear(const Scope& s, int64_t in, int64_t out, bool with_bias) : Module(s) {
+Linear::Linear(const Scope& s, int64_t in, int64_t out, bool with_bias, Init weight_init) : Module(s) {
   TL_CHECK(in > 0 && out > 0, "Linear: sizes must be positive");
-  parameter(weight, "weight", {out, in}, Init::uniform(1.f / std::sqrt(float(in))));
+  parameter(weight, "weight", {out, in}, weight_init);
   if (with_bias) parameter(bias, "bias", {out}, Init::constant(0.f));
 }
 

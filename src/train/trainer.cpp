@@ -166,8 +166,10 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   model::TrafficLocNet net(nn::Scope::root(be, o.seed), o.model);
   if (!o.init.empty() && !resuming) {
     const nn::ModelFileContents init = nn::read_model_file(o.init);
-    TL_CHECK(model::model_config_from_json(init.config_json).preset == o.model.preset,
-             "train: --init " << o.init << " holds a model of another preset");
+    const model::ModelConfig init_config = model::model_config_from_json(init.config_json);
+    TL_CHECK(init_config.preset == o.model.preset, "train: --init " << o.init << " holds a model of another preset");
+    TL_CHECK(init_config.fine_context <= o.model.fine_context,
+             "train: --init " << o.init << " has the fine context head (train it with --fine-context)");
     // Frozen parameters (the pretrained backbone) stay the model's own, as a resume rebuilds
     // them (checkpoints leave them out): an fp16 --init file would otherwise round them.
     std::unordered_set<std::string> frozen;
@@ -176,8 +178,11 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     std::vector<nn::TensorRecord> records;
     for (const nn::TensorRecord& r : init.tensors)
       if (!frozen.count(r.name)) records.push_back(r);
+    // A head the --init model does not have (the fine context) starts at the model's own values.
+    const bool new_context = o.model.fine_context && !init_config.fine_context;
     for (nn::TensorRecord& r : nn::snapshot(net))
-      if (frozen.count(r.name)) records.push_back(std::move(r));
+      if (frozen.count(r.name) || (new_context && r.name.rfind("fine_context_head.", 0) == 0))
+        records.push_back(std::move(r));
     nn::load_weights(net, records);
   }
   nn::AdamOptions ao;

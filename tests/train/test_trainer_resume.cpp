@@ -13,6 +13,7 @@
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
 #include "trafficloc/model/config.hpp"
+#include "trafficloc/model/model_loading.hpp"
 #include "trafficloc/nn/adam.hpp"
 #include "trafficloc/nn/checkpoint.hpp"
 #include "trafficloc/train/trainer.hpp"
@@ -149,6 +150,43 @@ TEST(TrainerResume, AMissingIntersectionOfTheRunIsNamed) {
     ADD_FAILURE() << "resumed without one of its intersections";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("old_town_77"), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace trafficloc::train
+
+namespace trafficloc::train {
+namespace {
+
+// --init from a model without the fine context into a run with it: the new head starts at its
+// own (zero) values; the other way round is refused, since the run would drop a trained head.
+TEST(TrainerInit, AModelWithoutTheFineContextStartsARunWithIt) {
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_init_context_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  cpu::CpuBackend be(1);
+  const model::TrafficLocNet plain(nn::Scope::root(be, 4), test::tiny_config());
+  model::save_model(plain, (root / "plain.model").string(), false);
+  TrainOptions o = tiny_run(root / "with_context");
+  o.model.fine_context = true;
+  o.init = (root / "plain.model").string();
+  o.max_steps = 2;
+  EXPECT_NO_THROW(train(o, be));
+
+  model::ModelConfig with = test::tiny_config();
+  with.fine_context = true;
+  const model::TrafficLocNet context(nn::Scope::root(be, 4), with);
+  model::save_model(context, (root / "context.model").string(), false);
+  TrainOptions back = tiny_run(root / "without");
+  back.init = (root / "context.model").string();
+  back.max_steps = 1;
+  try {
+    train(back, be);
+    ADD_FAILURE() << "a model with the fine context started a run without it";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--fine-context"), std::string::npos) << e.what();
   }
   fs::remove_all(root);
 }

@@ -30,6 +30,11 @@ struct ModelConfig {
   int mlp_ratio = 2;
   float coarse_temperature = 0.05f;  // softmax temperature of the cosine similarity maps
   float fine_temperature = 0.1f;
+  // The fused image tokens fed top-down into the fine map: a linear map of each patch's fused
+  // token is added to the fine features of its cells before fine matching (per tile, so the
+  // fine step sees the fusion's context). Off in models made before it; a new head starts at
+  // zero, so a model given it matches as before until it trains.
+  bool fine_context = false;
 
   int grid_cols() const { return image_width / patch_stride; }
   int grid_rows() const { return image_height / patch_stride; }

@@ -4,6 +4,7 @@
 // similarity between every group and every patch, and fine similarity inside a w x w window of
 // the fine map. The image is encoded once and matched against any number of tiles.
 #include <Eigen/Core>
+#include <memory>
 #include <vector>
 
 #include "trafficloc/model/config.hpp"
@@ -28,6 +29,7 @@ struct TileOutput {
   Tensor image_coarse;    // (dim, patches), unit columns
   Tensor similarity;      // (M, patches): cosine similarity of every group and patch
   Tensor point_fine;      // (M, fine_channels), unit rows
+  Tensor image_fine_context;      // (patches, fine_channels) with config.fine_context: added to the cells of each patch
   Tensor logits_i2p, logits_p2i;  // raw cross-attention logits of the last block (training)
 };
 
@@ -48,6 +50,7 @@ class TrafficLocNet : public nn::Module {
   FeatureFusion fusion;
   nn::Linear frustum_hidden, frustum_out;
   nn::Linear point_coarse_head, image_coarse_head, point_fine_head;
+  std::unique_ptr<nn::Linear> fine_context_head;  // config.fine_context only
   Tensor patch_encoding;  // (patches, dim) constant
 };
 

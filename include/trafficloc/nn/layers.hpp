@@ -20,6 +20,8 @@ class Linear : public Module {
  public:
   // Weights uniform in +-1/sqrt(in), bias zero.
   Linear(const Scope& scope, int64_t in, int64_t out, bool bias = true);
+  // The same with other initial weights (e.g. zero: a new branch that starts as a no-op).
+  Linear(const Scope& scope, int64_t in, int64_t out, bool bias, Init weight_init);
   // act(x W^T + b): fused into the GEMM at inference (tensor::linear).
   Tensor operator()(const Tensor& x, Activation act = Activation::None) const;
   Tensor weight, bias;
