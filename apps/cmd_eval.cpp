@@ -127,10 +127,12 @@ int run_eval(const Args& args) {
       md += "\n**Split " + r.summary.split + " is incomplete**: missing from the dataset: " + joined(r.missing) + "\n";
   const std::vector<localize::CameraGroup> cameras = localize::camera_groups(results);
   md += "\nBy camera height and pitch:\n\n" + localize::camera_groups_markdown(cameras);
+  std::vector<localize::FloorSummary> floors;
+  for (const auto& r : results) floors.push_back(localize::summarise_floor(r));
   md +=
       "\nThe back-end against its floor: Levenberg-Marquardt from the true pose on the matches within the inlier "
       "threshold of their true projection (the best pose the matches support):\n\n" +
-      localize::pose_floor_markdown(results);
+      localize::pose_floor_markdown(floors);
   std::string settings = format(
       "top-tiles %d, frustum-threshold %g, min-groups %d, reprojection-threshold %g, sampling %s, final-solve %s",
       lo.top_tiles, lo.frustum_threshold, lo.min_groups, lo.reprojection_threshold, p.get("sampling").c_str(),
@@ -150,8 +152,9 @@ int run_eval(const Args& args) {
     write_text(staged.at("results.md"), md);
     nlohmann::json j = nlohmann::json::parse(results_table_json(summaries));
     nlohmann::json extra = nlohmann::json::array();
-    for (const auto& r : results) {
-      const localize::FloorSummary floor = localize::summarise_floor(r);
+    for (std::size_t i = 0; i < results.size(); ++i) {
+      const localize::EvalResult& r = results[i];
+      const localize::FloorSummary& floor = floors[i];
       extra.push_back({{"split", r.summary.split},
                        {"runtime_ms", r.mean_runtime_ms},
                        {"missing_intersections", r.missing},

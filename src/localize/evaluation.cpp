@@ -217,12 +217,11 @@ FloorSummary summarise_floor(const EvalResult& r) {
   return out;
 }
 
-std::string pose_floor_markdown(const std::vector<EvalResult>& results) {
+std::string pose_floor_markdown(const std::vector<FloorSummary>& floors) {
   std::ostringstream md;
   md << "| split | images | median right matches | right share of the inliers (%) | floor RR (%) | floor median RRE "
         "euler (deg) | floor median RTE (m) |\n|---|---:|---:|---:|---:|---:|---:|\n";
-  for (const EvalResult& r : results) {
-    const FloorSummary f = summarise_floor(r);
+  for (const FloorSummary& f : floors) {
     const SplitSummary& s = f.floor;
     md << "| " << s.split << " | " << s.images << " | " << f.median_right_matches << " | "
        << format_fixed(100 * f.right_share_of_inliers, 1) << " | " << format_fixed(100 * s.registration_recall, 1)

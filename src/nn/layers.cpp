@@ -1,6 +1,5 @@
 #include "trafficloc/nn/layers.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 #include "trafficloc/core/error.hpp"
@@ -11,7 +10,7 @@ namespace trafficloc::nn {
 using namespace tensor;
 
 Linear::Linear(const Scope& s, int64_t in, int64_t out, bool with_bias)
-    : Linear(s, in, out, with_bias, Init::uniform(1.f / std::sqrt(float(std::max<int64_t>(in, 1))))) {}
+    : Linear(s, in, out, with_bias, Init::uniform(1.f / std::sqrt(float(in)))) {}
 
 Linear::Linear(const Scope& s, int64_t in, int64_t out, bool with_bias, Init weight_init) : Module(s) {
   TL_CHECK(in > 0 && out > 0, "Linear: sizes must be positive");

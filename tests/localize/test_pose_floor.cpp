@@ -80,7 +80,7 @@ TEST(PoseFloor, TableOfASplit) {
   b.floor = {40, 20, 30, PoseErrors{12.0, 9.0, 0.5, 0.5}};
   c.floor = {3, 0, 10, std::nullopt};
   r.images = {a, b, c};
-  const std::string md = pose_floor_markdown({r});
+  const std::string md = pose_floor_markdown({summarise_floor(r)});
   EXPECT_NE(md.find("| val | 3 | 10 | 56.0 | 33.3 | 6.50 | 0.40 |"), std::string::npos) << md;
 }
 

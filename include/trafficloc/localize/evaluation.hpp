@@ -114,7 +114,7 @@ struct FloorSummary {
   SplitSummary floor;
 };
 FloorSummary summarise_floor(const EvalResult& result);
-std::string pose_floor_markdown(const std::vector<EvalResult>& results);
+std::string pose_floor_markdown(const std::vector<FloorSummary>& floors);
 
 // Per-image CSV and a CDF plot (RRE and RTE) of one or more splits.
 void write_image_csv(const std::string& path, const std::vector<ImageResult>& images);
