@@ -64,6 +64,14 @@ int run_train(const Args& args) {
        flag_option("fine-context",
                    "feed the fused image tokens top-down into the fine map (a model option, beyond the paper; its "
                    "head starts at zero, so an --init model without it matches as before until it trains)"),
+       integer_option("token-blocks",
+                      "trainable residual 3x3 blocks on the image tokens at 1/16 (a model option, beyond the paper; "
+                      "new blocks start as the identity), at most 8",
+                      "0", 0),
+       integer_option("fine-blocks",
+                      "trainable residual 3x3 blocks on the fine map at 1/4 (a model option, beyond the paper; new "
+                      "blocks start as the identity), at most 8",
+                      "0", 0),
        integer_option("val-every", "validate after each epoch on every K-th held-out image (0: no validation)", "32",
                       0),
        {"init", "start from the weights of this model file (same preset) instead of the seed", true, ""},
@@ -79,10 +87,12 @@ int run_train(const Args& args) {
   if (!p.get("backbone").empty()) o.model.backbone = p.get("backbone");
   if (p.has("unfreeze-backbone")) o.model.freeze_backbone = false;
   if (p.has("fine-context")) o.model.fine_context = true;
+  o.model.token_blocks = p.get_int("token-blocks");
+  o.model.fine_blocks = p.get_int("fine-blocks");
   try {
     model::validate(o.model);
-  } catch (const Error& e) {  // a backbone the preset cannot take
-    throw UsageError(std::string("--backbone ") + p.get("backbone") + ": " + e.what());
+  } catch (const Error& e) {  // a backbone the preset cannot take, too many blocks
+    throw UsageError(e.what());
   }
   o.epochs = p.get_int("epochs");
   o.images_per_tile = p.get_int("images-per-tile");

@@ -75,6 +75,9 @@ void validate(const ModelConfig& c) {
   at_most(c.heads, 16, "heads");
   at_most(c.fusion_blocks, 64, "fusion_blocks");
   at_most(c.mlp_ratio, 8, "mlp_ratio");
+  TL_CHECK(c.token_blocks >= 0 && c.fine_blocks >= 0, "model config: token_blocks and fine_blocks must be >= 0");
+  at_most(c.token_blocks, 8, "token_blocks");
+  at_most(c.fine_blocks, 8, "fine_blocks");
 }
 
 std::string to_json(const ModelConfig& c) {
@@ -87,7 +90,10 @@ std::string to_json(const ModelConfig& c) {
       {"point_channels", c.point_channels}, {"local_layers", c.local_layers}, {"dim", c.dim},
       {"heads", c.heads}, {"fusion_blocks", c.fusion_blocks}, {"mlp_ratio", c.mlp_ratio},
       {"coarse_temperature", c.coarse_temperature}, {"fine_temperature", c.fine_temperature}};
-  if (c.fine_context) j["fine_context"] = true;  // only when on: older configs stay byte-identical
+  // Only when on: older configs stay byte-identical.
+  if (c.fine_context) j["fine_context"] = true;
+  if (c.token_blocks > 0) j["token_blocks"] = c.token_blocks;
+  if (c.fine_blocks > 0) j["fine_blocks"] = c.fine_blocks;
   return j.dump();
 }
 
@@ -147,6 +153,8 @@ ModelConfig model_config_from_json(const std::string& text) {
       TL_CHECK(j.at("fine_context").is_boolean(), "model config: 'fine_context' is not true or false");
       c.fine_context = j.at("fine_context").get<bool>();
     }
+    if (j.contains("token_blocks")) c.token_blocks = integer("token_blocks");
+    if (j.contains("fine_blocks")) c.fine_blocks = integer("fine_blocks");
   } catch (const nlohmann::json::exception& e) {
     throw Error(std::string("model config: ") + e.what());
   }

@@ -16,6 +16,9 @@ TrafficLocNet::TrafficLocNet(const nn::Scope& s, const ModelConfig& c)
       point_coarse_head(child("point_coarse_head"), c.dim, c.dim),
       image_coarse_head(child("image_coarse_head"), c.dim, c.dim, false),
       point_fine_head(child("point_fine_head"), c.dim + c.point_channels, c.fine_channels) {
+  if (c.token_blocks > 0) token_blocks = std::make_unique<RefineBlocks>(child("token_blocks"), c.dim, c.token_blocks);
+  if (c.fine_blocks > 0)
+    fine_blocks = std::make_unique<RefineBlocks>(child("fine_blocks"), c.fine_channels, c.fine_blocks);
   if (c.fine_context)
     fine_context_head =
         std::make_unique<nn::Linear>(child("fine_context_head"), c.dim, c.fine_channels, true, nn::Init::constant(0.f));
@@ -27,13 +30,19 @@ TrafficLocNet::TrafficLocNet(const nn::Scope& s, const ModelConfig& c)
                                                              &image_coarse_head, &point_fine_head})
     head->keep_f32_storage();
   if (fine_context_head) fine_context_head->keep_f32_storage();  // added to the f32 fine map
+  if (fine_blocks) fine_blocks->keep_f32_storage();              // the fine map stays f32
 }
 
 EncodedImage TrafficLocNet::encode_image(const Tensor& image) const {
   const ImageFeatures f = (*image_encoder)(image);
+  Tensor patches = f.patches;
+  if (token_blocks) {  // the (patches, dim) rows, row-major over the grid, as a (1, dim, rows, cols) map
+    const Tensor map = reshape(transpose(patches, 0, 1), {1, config.dim, config.grid_rows(), config.grid_cols()});
+    patches = transpose(reshape((*token_blocks)(map), {config.dim, config.patches()}), 0, 1);
+  }
   EncodedImage e;
-  e.tokens = reshape(add(f.patches, patch_encoding), {1, config.patches(), config.dim});
-  const Tensor& fm = f.fine_map;
+  e.tokens = reshape(add(patches, patch_encoding), {1, config.patches(), config.dim});
+  const Tensor fm = fine_blocks ? (*fine_blocks)(f.fine_map) : f.fine_map;
   // Cell-major (one row per cell) so that fine matching gathers a window's cells as rows.
   e.fine_map = l2_normalize(transpose(reshape(fm, {fm.dim(1), fm.dim(2) * fm.dim(3)}), 0, 1), 1);
   return e;

@@ -23,9 +23,12 @@ Tensor Linear::operator()(const Tensor& x, Activation act) const {
 }
 
 Conv2d::Conv2d(const Scope& s, int64_t in, int64_t out, int kernel, int stride_, bool with_bias)
+    : Conv2d(s, in, out, kernel, stride_, with_bias, Init::uniform(std::sqrt(6.f / float(in * kernel * kernel)))) {}
+
+Conv2d::Conv2d(const Scope& s, int64_t in, int64_t out, int kernel, int stride_, bool with_bias, Init weight_init)
     : Module(s), stride(stride_), padding(kernel / 2) {
   TL_CHECK(in > 0 && out > 0 && kernel > 0 && stride_ > 0, "Conv2d: sizes must be positive");
-  parameter(weight, "weight", {out, in, kernel, kernel}, Init::uniform(std::sqrt(6.f / float(in * kernel * kernel))));
+  parameter(weight, "weight", {out, in, kernel, kernel}, weight_init);
   if (with_bias) parameter(bias, "bias", {out}, Init::constant(0.f));
 }
 

@@ -113,7 +113,13 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   // A resumed run trains on exactly the intersections it started with (its epochs' pairs are
   // drawn from them): regenerated data must hold them all, and more do not join it.
   if (resuming) {
-    const json st = json::parse(nn::read_model_file(ckpt.string()).state_json);
+    const nn::ModelFileContents saved = nn::read_model_file(ckpt.string());
+    // The model options (--fine-context, --token-blocks, ...) are the run's: a resume with other
+    // ones would not find the tensors it expects.
+    TL_CHECK(model::to_json(model::model_config_from_json(saved.config_json)) == model::to_json(o.model),
+             "train --resume: the run in " << o.out << " trains another model (" << saved.config_json
+                                           << "); resume it with the model options it was started with");
+    const json st = json::parse(saved.state_json);
     if (st.contains("intersections")) {
       names = st.at("intersections").get<std::vector<std::string>>();
       for (const std::string& name : names)
@@ -170,6 +176,10 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     TL_CHECK(init_config.preset == o.model.preset, "train: --init " << o.init << " holds a model of another preset");
     TL_CHECK(init_config.fine_context <= o.model.fine_context,
              "train: --init " << o.init << " has the fine context head (train it with --fine-context)");
+    TL_CHECK(init_config.token_blocks <= o.model.token_blocks && init_config.fine_blocks <= o.model.fine_blocks,
+             "train: --init " << o.init << " has " << init_config.token_blocks << " token and "
+                              << init_config.fine_blocks << " fine blocks (train it with at least --token-blocks "
+                              << init_config.token_blocks << " --fine-blocks " << init_config.fine_blocks << ")");
     // Frozen parameters (the pretrained backbone) stay the model's own, as a resume rebuilds
     // them (checkpoints leave them out): an fp16 --init file would otherwise round them.
     std::unordered_set<std::string> frozen;
@@ -178,11 +188,16 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     std::vector<nn::TensorRecord> records;
     for (const nn::TensorRecord& r : init.tensors)
       if (!frozen.count(r.name)) records.push_back(r);
-    // A head the --init model does not have (the fine context) starts at the model's own values.
-    const bool new_context = o.model.fine_context && !init_config.fine_context;
+    // Parts the --init model does not have (the fine context head, refine blocks beyond its
+    // own) start at the model's own values: zero heads and identity blocks, a no-op at first.
+    std::unordered_set<std::string> in_init;
+    for (const nn::TensorRecord& r : init.tensors) in_init.insert(r.name);
+    const auto added = [&](const std::string& name) {
+      return !in_init.count(name) && (name.rfind("fine_context_head.", 0) == 0 || name.rfind("token_blocks.", 0) == 0 ||
+                                      name.rfind("fine_blocks.", 0) == 0);
+    };
     for (nn::TensorRecord& r : nn::snapshot(net))
-      if (frozen.count(r.name) || (new_context && r.name.rfind("fine_context_head.", 0) == 0))
-        records.push_back(std::move(r));
+      if (frozen.count(r.name) || added(r.name)) records.push_back(std::move(r));
     nn::load_weights(net, records);
   }
   nn::AdamOptions ao;

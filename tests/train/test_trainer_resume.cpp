@@ -193,3 +193,55 @@ TEST(TrainerInit, AModelWithoutTheFineContextStartsARunWithIt) {
 
 }  // namespace
 }  // namespace trafficloc::train
+
+namespace trafficloc::train {
+namespace {
+
+// --init from a model without refine blocks into a run with them starts them as the identity;
+// a model with more blocks than the run is refused, and so is a resume with other model options.
+TEST(TrainerInit, RefineBlocksJoinARunAndItsResumeKeepsThem) {
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_init_blocks_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  cpu::CpuBackend be(1);
+  const model::TrafficLocNet plain(nn::Scope::root(be, 4), test::tiny_config());
+  model::save_model(plain, (root / "plain.model").string(), false);
+  TrainOptions o = tiny_run(root / "with_blocks");
+  o.model.token_blocks = 1;
+  o.model.fine_blocks = 2;
+  o.init = (root / "plain.model").string();
+  o.max_steps = 2;
+  EXPECT_NO_THROW(train(o, be));
+
+  TrainOptions other = o;  // the same run folder, resumed without its blocks
+  other.resume = true;
+  other.model.fine_blocks = 0;
+  try {
+    train(other, be);
+    ADD_FAILURE() << "a resume with other model options was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("model options"), std::string::npos) << e.what();
+  }
+  o.resume = true;
+  o.max_steps = 1;
+  EXPECT_NO_THROW(train(o, be));
+
+  model::ModelConfig more = test::tiny_config();
+  more.fine_blocks = 3;
+  const model::TrafficLocNet three(nn::Scope::root(be, 4), more);
+  model::save_model(three, (root / "three.model").string(), false);
+  TrainOptions fewer = tiny_run(root / "fewer");
+  fewer.model.fine_blocks = 2;
+  fewer.init = (root / "three.model").string();
+  fewer.max_steps = 1;
+  try {
+    train(fewer, be);
+    ADD_FAILURE() << "a model with 3 fine blocks started a run with 2";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("--fine-blocks 3"), std::string::npos) << e.what();
+  }
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace trafficloc::train

@@ -35,6 +35,11 @@ struct ModelConfig {
   // fine step sees the fusion's context). Off in models made before it; a new head starts at
   // zero, so a model given it matches as before until it trains.
   bool fine_context = false;
+  // Trainable depth on the frozen backbone (refine_blocks.hpp): residual 3x3 blocks on the
+  // coarse tokens at 1/16 (width dim) and on the fine map (width fine_channels). 0 in models
+  // made before them; new blocks start as the identity.
+  int token_blocks = 0;
+  int fine_blocks = 0;
 
   int grid_cols() const { return image_width / patch_stride; }
   int grid_rows() const { return image_height / patch_stride; }

@@ -11,6 +11,7 @@
 #include "trafficloc/model/fusion.hpp"
 #include "trafficloc/model/image_encoder.hpp"
 #include "trafficloc/model/point_encoder.hpp"
+#include "trafficloc/model/refine_blocks.hpp"
 
 namespace trafficloc {
 struct RgbImage;
@@ -51,6 +52,7 @@ class TrafficLocNet : public nn::Module {
   nn::Linear frustum_hidden, frustum_out;
   nn::Linear point_coarse_head, image_coarse_head, point_fine_head;
   std::unique_ptr<nn::Linear> fine_context_head;  // config.fine_context only
+  std::unique_ptr<RefineBlocks> token_blocks, fine_blocks;  // config.token_blocks / fine_blocks > 0 only
   Tensor patch_encoding;  // (patches, dim) constant
 };
 

@@ -32,6 +32,8 @@ class Linear : public Module {
 class Conv2d : public Module {
  public:
   Conv2d(const Scope& scope, int64_t in, int64_t out, int kernel, int stride = 1, bool bias = true);
+  // The same with other initial weights (e.g. zero: a residual branch that starts as a no-op).
+  Conv2d(const Scope& scope, int64_t in, int64_t out, int kernel, int stride, bool bias, Init weight_init);
   Tensor operator()(const Tensor& x) const;  // padding kernel / 2 ("same" for odd kernels)
   Tensor weight, bias;
   int stride = 1, padding = 0;
