@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <unordered_set>
 
 #include "trafficloc/core/error.hpp"
@@ -116,9 +117,21 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     const nn::ModelFileContents saved = nn::read_model_file(ckpt.string());
     // The model options (--fine-context, --token-blocks, ...) are the run's: a resume with other
     // ones would not find the tensors it expects.
-    TL_CHECK(model::to_json(model::model_config_from_json(saved.config_json)) == model::to_json(o.model),
-             "train --resume: the run in " << o.out << " trains another model (" << saved.config_json
-                                           << "); resume it with the model options it was started with");
+    const json run_model = json::parse(model::to_json(model::model_config_from_json(saved.config_json)));
+    const json now_model = json::parse(model::to_json(o.model));
+    std::set<std::string> keys;
+    for (const json* side : {&run_model, &now_model})
+      for (const auto& item : side->items()) keys.insert(item.key());
+    std::string model_differs;
+    for (const std::string& key : keys) {  // an absent option is off (older configs leave them out)
+      const auto text = [&](const json& j) { return j.contains(key) ? j[key].dump() : std::string("absent"); };
+      if (text(run_model) != text(now_model))
+        model_differs +=
+            (model_differs.empty() ? "" : ", ") + key + " " + text(run_model) + " (now " + text(now_model) + ")";
+    }
+    TL_CHECK(model_differs.empty(), "train --resume: the run in "
+                                        << o.out << " trains another model: " << model_differs
+                                        << "; resume it with the model options it was started with");
     const json st = json::parse(saved.state_json);
     if (st.contains("intersections")) {
       names = st.at("intersections").get<std::vector<std::string>>();

@@ -221,6 +221,7 @@ TEST(TrainerInit, RefineBlocksJoinARunAndItsResumeKeepsThem) {
     ADD_FAILURE() << "a resume with other model options was accepted";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("model options"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("fine_blocks 2 (now absent)"), std::string::npos) << e.what();
   }
   o.resume = true;
   o.max_steps = 1;
