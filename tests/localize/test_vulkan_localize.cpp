@@ -134,8 +134,10 @@ TEST(VulkanLocalize, Fp16StorageKeepsTheHeadsInFloat32) {
   }
   const auto net = model::load_model(vk_be, TRAFFICLOC_SHIPPED_MODEL, model::Precision::fp16);
   EXPECT_EQ(net->storage(), tensor::DType::F16);
+  // The shipped model has the fine context (ModelConfig::fine_context): its head is f32 too.
   const std::vector<std::string> heads{"image_encoder.fine_head.", "frustum_hidden.",    "frustum_out.",
-                                       "point_coarse_head.",       "image_coarse_head.", "point_fine_head."};
+                                       "point_coarse_head.",       "image_coarse_head.", "point_fine_head.",
+                                       "fine_context_head."};
   int f32 = 0, f16 = 0;
   for (const nn::Module::Named& n : net->named_parameters()) {
     const bool head =
@@ -143,7 +145,7 @@ TEST(VulkanLocalize, Fp16StorageKeepsTheHeadsInFloat32) {
     EXPECT_EQ(n.tensor->dtype(), head ? tensor::DType::F32 : tensor::DType::F16) << n.name;
     (head ? f32 : f16) += 1;
   }
-  EXPECT_EQ(f32, 11) << "five linear heads (one without a bias) and the fine convolution";
+  EXPECT_EQ(f32, 13) << "six linear heads (one without a bias) and the fine convolution";
   EXPECT_GT(f16, 100);
   const test::LocalizeFixture& f = test::localize_fixture();
   const io::Dataset data(f.dataset);
