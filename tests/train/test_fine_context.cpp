@@ -111,23 +111,10 @@ TEST(FineContext, GetsAGradientThatMatchesFiniteDifferences) {
     tensor::backward(logits, tensor::Tensor::from_host(be, logits.shape(), std::span<const float>(c)));
   }
   const std::vector<double> analytic = net.fine_context_head->weight.grad().to_host_f64();
-  std::vector<nn::TensorRecord> records = nn::snapshot(net);
-  nn::TensorRecord* w = nullptr;
-  for (nn::TensorRecord& r : records)
-    if (r.name == "fine_context_head.weight") w = &r;
-  ASSERT_NE(w, nullptr);
-  const double h = 1e-2;
-  for (std::size_t k : {std::size_t(0), std::size_t(17), w->values.size() / 2, w->values.size() - 1}) {
-    const float keep = w->values[k];
-    w->values[k] = float(keep + h);
-    nn::load_weights(net, records);
-    const double up = objective();
-    w->values[k] = float(keep - h);
-    nn::load_weights(net, records);
-    const double down = objective();
-    w->values[k] = keep;
-    nn::load_weights(net, records);
-    const double numeric = (up - down) / (2 * h);
+  const std::size_t n_weights = analytic.size();
+  for (std::size_t k : {std::size_t(0), std::size_t(17), n_weights / 2, n_weights - 1}) {
+    // Steps of 1e-2: the CPU backend computes in float.
+    const double numeric = test::central_difference(net, "fine_context_head.weight", k, 1e-2, objective);
     EXPECT_NEAR(analytic[k], numeric, 2e-2 + 5e-3 * std::abs(numeric)) << "weight entry " << k;
   }
 }

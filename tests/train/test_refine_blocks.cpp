@@ -26,9 +26,11 @@ model::ModelConfig with_blocks(model::ModelConfig c) {
   return c;
 }
 
-// The coarse similarity of every group and patch, then the fine logits of a few windows.
-std::vector<float> outputs(const model::TrafficLocNet& net, const TrainingSample& s) {
-  tensor::NoGradGuard ng;
+struct Outputs {
+  tensor::Tensor similarity, fine;  // every group and patch; the fine logits of a few windows
+};
+
+Outputs forward(const model::TrafficLocNet& net, const TrainingSample& s) {
   const model::ModelConfig& c = net.config;
   const model::EncodedImage e = net.encode_image(model::image_tensor(net.backend(), s.image, net.storage()));
   const model::TileOutput t = net.match_tile(e, s.tile, false);
@@ -38,8 +40,15 @@ std::vector<float> outputs(const model::TrafficLocNet& net, const TrainingSample
     rows.push_back(g);
     top_left.push_back({(g * 7) % (c.fine_width() - c.window), (g * 5) % (c.fine_height() - c.window)});
   }
-  std::vector<float> out = t.similarity.to_host();
-  const std::vector<float> fine = net.fine_logits(e, t, rows, top_left).to_host();
+  return {t.similarity, net.fine_logits(e, t, rows, top_left)};
+}
+
+// Both outputs on the host, one after the other.
+std::vector<float> outputs(const model::TrafficLocNet& net, const TrainingSample& s) {
+  tensor::NoGradGuard ng;
+  const Outputs o = forward(net, s);
+  std::vector<float> out = o.similarity.to_host();
+  const std::vector<float> fine = o.fine.to_host();
   out.insert(out.end(), fine.begin(), fine.end());
   return out;
 }
@@ -91,19 +100,11 @@ TEST(RefineBlocks, GradientsMatchFiniteDifferences) {
                             &net.fine_blocks->blocks[0]->conv1.weight, &net.fine_blocks->blocks[0]->conv2.weight})
     p->zero_grad();
   {
-    const model::ModelConfig& k = net.config;
-    const model::EncodedImage e = net.encode_image(model::image_tensor(be, s.image, net.storage()));
-    const model::TileOutput t = net.match_tile(e, s.tile, false);
-    std::vector<int32_t> rows;
-    std::vector<Eigen::Vector2i> top_left;
-    for (int g = 0; g < 8; ++g) {
-      rows.push_back(g);
-      top_left.push_back({(g * 7) % (k.fine_width() - k.window), (g * 5) % (k.fine_height() - k.window)});
-    }
-    const tensor::Tensor fine = net.fine_logits(e, t, rows, top_left);
-    const std::size_t ns = std::size_t(t.similarity.numel());
-    tensor::backward({{t.similarity, tensor::Tensor::from_host(be, t.similarity.shape(), std::span<const float>(c.data(), ns))},
-                      {fine, tensor::Tensor::from_host(be, fine.shape(), std::span<const float>(c.data() + ns, n - ns))}});
+    const Outputs o = forward(net, s);
+    const std::size_t ns = std::size_t(o.similarity.numel());
+    tensor::backward(
+        {{o.similarity, tensor::Tensor::from_host(be, o.similarity.shape(), std::span<const float>(c.data(), ns))},
+         {o.fine, tensor::Tensor::from_host(be, o.fine.shape(), std::span<const float>(c.data() + ns, n - ns))}});
   }
   auto objective = [&]() {
     const std::vector<float> o = outputs(net, s);
@@ -119,28 +120,13 @@ TEST(RefineBlocks, GradientsMatchFiniteDifferences) {
       if (q.name == name) named = &q;
     ASSERT_NE(named, nullptr) << name;
     const std::vector<double> analytic = named->tensor->grad().to_host_f64();
-    std::vector<nn::TensorRecord> records = nn::snapshot(net);
-    nn::TensorRecord* w = nullptr;
-    for (nn::TensorRecord& r : records)
-      if (r.name == name) w = &r;
-    ASSERT_NE(w, nullptr) << name;
     double largest = 0;
     for (double g : analytic) largest = std::max(largest, std::abs(g));
     EXPECT_GT(largest, 0.0) << name << " gets no gradient";
-    // Small steps: a step of 1e-2 moves enough of the 1/4 map's pre-activations across the
-    // ReLU's kink to bias the difference by 10 % (the float objective still resolves 1e-3).
-    const double h = 1e-3;
-    for (std::size_t k : {std::size_t(0), std::size_t(13), w->values.size() / 2, w->values.size() - 1}) {
-      const float keep = w->values[k];
-      w->values[k] = float(keep + h);
-      nn::load_weights(net, records);
-      const double up = objective();
-      w->values[k] = float(keep - h);
-      nn::load_weights(net, records);
-      const double down = objective();
-      w->values[k] = keep;
-      nn::load_weights(net, records);
-      const double numeric = (up - down) / (2 * h);
+    for (std::size_t k : {std::size_t(0), std::size_t(13), analytic.size() / 2, analytic.size() - 1}) {
+      // Small steps: a step of 1e-2 moves enough of the 1/4 map's pre-activations across the
+      // ReLU's kink to bias the difference by 10 % (the float objective still resolves 1e-3).
+      const double numeric = test::central_difference(net, name, k, 1e-3, objective);
       EXPECT_NEAR(analytic[k], numeric, 2e-2 + 5e-3 * std::abs(numeric)) << name << " entry " << k;
     }
   }

@@ -8,6 +8,7 @@
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/geometry/tiling.hpp"
 #include "trafficloc/io/dataset.hpp"
+#include "trafficloc/nn/model_file.hpp"
 
 #include "trafficloc/sim/dataset_generator.hpp"
 
@@ -63,6 +64,24 @@ train::TrainingSample best_view_sample(const model::ModelConfig& cfg) {
                                          rec.images[img].T_cam_world, map, t, so, 9);
     }
   throw Error("no tile");
+}
+
+double central_difference(nn::Module& net, const std::string& name, std::size_t k, double h,
+                          const std::function<double()>& objective) {
+  std::vector<nn::TensorRecord> records = nn::snapshot(net);
+  const auto w =
+      std::find_if(records.begin(), records.end(), [&](const nn::TensorRecord& r) { return r.name == name; });
+  TL_CHECK(w != records.end() && k < w->values.size(), "central_difference: no entry " << k << " of " << name);
+  const float keep = w->values[k];
+  w->values[k] = float(keep + h);
+  nn::load_weights(net, records);
+  const double up = objective();
+  w->values[k] = float(keep - h);
+  nn::load_weights(net, records);
+  const double down = objective();
+  w->values[k] = keep;
+  nn::load_weights(net, records);
+  return (up - down) / (2 * h);
 }
 
 }  // namespace trafficloc::test
