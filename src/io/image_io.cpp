@@ -14,7 +14,10 @@
 namespace trafficloc {
 
 namespace {
-const std::vector<int> kPngParams = {cv::IMWRITE_PNG_COMPRESSION, 6, cv::IMWRITE_PNG_STRATEGY,
+// zlib level 1, not 6: at level 6 a dataset's generation spent a quarter of its time in zlib.
+// Level 1 stores the same pixels (lossless) in files about a sixth larger; one train
+// intersection of the paper preset took 45 s instead of about 80 s (docs/dataset_format.md).
+const std::vector<int> kPngParams = {cv::IMWRITE_PNG_COMPRESSION, 1, cv::IMWRITE_PNG_STRATEGY,
                                      cv::IMWRITE_PNG_STRATEGY_DEFAULT};
 
 // libpng and OpenCV print their own lines to stderr for a damaged file ("libpng error: Read
