@@ -39,6 +39,10 @@ int run_train(const Args& args) {
        integer_option("lr-halve-every", "halve the learning rate every N epochs", "5", 1),
        number_option("clip-grad", "clip the global gradient norm to this value (0: no clipping)", "0.5", 0),
        number_option("weight-decay", "decoupled weight decay (AdamW; 0: plain Adam)", "0.05", 0),
+       number_option("new-lr-scale",
+                     "multiply the learning rate of the parameters the --init model lacks (fine context head, refine "
+                     "blocks) by this, so zero-started parts grow beside a settled model",
+                     "1", 0),
        integer_option("warmup", "linear learning-rate warm-up over this many steps", "0", 0),
        integer_option("pairs", "kappa: sampled ground-truth pairs per step", "64", 2),
        number_option("max-minutes", "stop with a checkpoint after this many minutes (-1: no limit)", "-1", -1),
@@ -103,6 +107,7 @@ int run_train(const Args& args) {
   o.warmup_steps = p.get_int("warmup");
   o.clip_grad_norm = p.get_double("clip-grad");
   o.weight_decay = p.get_double("weight-decay");
+  o.new_lr_scale = p.get_double("new-lr-scale");
   o.max_minutes = p.get_double("max-minutes");
   o.checkpoint_every = p.get_int("checkpoint-every");
   o.max_steps = p.get_int("max-steps");

@@ -1,5 +1,7 @@
 #include "trafficloc/nn/adam.hpp"
 
+#include <cmath>
+
 #include "trafficloc/core/error.hpp"
 
 namespace trafficloc::nn {
@@ -13,13 +15,24 @@ Adam::Adam(std::vector<Tensor> parameters, AdamOptions options)
     m_.push_back(Tensor::zeros(p.backend(), p.shape(), p.dtype()));
     v_.push_back(Tensor::zeros(p.backend(), p.shape(), p.dtype()));
   }
+  lr_scales_.assign(params_.size(), 1.f);
+}
+
+void Adam::set_lr_scales(std::vector<float> scales) {
+  TL_CHECK(scales.size() == params_.size(),
+           "adam: " << scales.size() << " learning-rate scales for " << params_.size() << " parameters");
+  for (float s : scales) TL_CHECK(std::isfinite(s) && s > 0, "adam: a learning-rate scale must be > 0, got " << s);
+  lr_scales_ = std::move(scales);
 }
 
 void Adam::step() {
   ++t_;
   for (std::size_t i = 0; i < params_.size(); ++i) {
     const Tensor g = params_[i].grad();
-    if (g.defined()) tensor::adam_update(params_[i], g, m_[i], v_[i], options_, t_);
+    if (!g.defined()) continue;
+    AdamOptions scaled = options_;
+    scaled.lr *= lr_scales_[i];
+    tensor::adam_update(params_[i], g, m_[i], v_[i], scaled, t_);
   }
 }
 

@@ -78,6 +78,7 @@ std::string options_json(const TrainOptions& o) {
          {"max_rotation_deg", o.sampling.max_rotation_deg}};
   // Only when on, so that runs started before the option existed keep their settings.
   if (o.sampling.camera_effects) j["camera_effects"] = true;
+  if (o.new_lr_scale != 1.0) j["new_lr_scale"] = o.new_lr_scale;
   return j.dump();
 }
 
@@ -104,6 +105,11 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
   TL_CHECK(o.clip_grad_norm >= 0, "train: the gradient clipping norm must be >= 0 (0: off), got " << o.clip_grad_norm);
+  TL_CHECK(std::isfinite(o.new_lr_scale) && o.new_lr_scale > 0,
+           "train: the learning-rate scale of new parameters must be > 0, got " << o.new_lr_scale);
+  TL_CHECK(
+      o.new_lr_scale == 1.0 || !o.init.empty() || o.resume,
+      "train: a learning-rate scale of new parameters needs --init (the parameters its model lacks are the new ones)");
   io::Dataset data(o.data);
   const auto split = data.index().splits.find("train");
   TL_CHECK(split != data.index().splits.end() && !split->second.empty(), "train: dataset " << o.data << " has no train split");
@@ -183,6 +189,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   fs::create_directories(o.out);
   TL_CHECK(o.resume || !fs::exists(ckpt), "train: " << o.out << " already holds a run (use --resume to continue it)");
   model::TrafficLocNet net(nn::Scope::root(be, o.seed), o.model);
+  std::vector<std::string> new_parameters;  // absent from --init: trained at lr x new_lr_scale
   if (!o.init.empty() && !resuming) {
     const nn::ModelFileContents init = nn::read_model_file(o.init);
     const model::ModelConfig init_config = model::model_config_from_json(init.config_json);
@@ -209,8 +216,10 @@ TrainReport train(const TrainOptions& o, Backend& be) {
       return !in_init.count(name) && (name.rfind("fine_context_head.", 0) == 0 || name.rfind("token_blocks.", 0) == 0 ||
                                       name.rfind("fine_blocks.", 0) == 0);
     };
-    for (nn::TensorRecord& r : nn::snapshot(net))
+    for (nn::TensorRecord& r : nn::snapshot(net)) {
+      if (added(r.name)) new_parameters.push_back(r.name);
       if (frozen.count(r.name) || added(r.name)) records.push_back(std::move(r));
+    }
     nn::load_weights(net, records);
   }
   nn::AdamOptions ao;
@@ -234,10 +243,15 @@ TrainReport train(const TrainOptions& o, Backend& be) {
           differs += (differs.empty() ? "" : ", ") + key + " " + value.dump() + " (now " +
                      (now.contains(key) ? now[key].dump() : std::string("absent")) + ")";
       }
+      // Options written only when on (camera effects, a learning-rate scale) that the run lacks.
+      for (const auto& [key, value] : now.items())
+        if (!st["training"].contains(key))
+          differs += (differs.empty() ? "" : ", ") + key + " absent (now " + value.dump() + ")";
       TL_CHECK(differs.empty(), "train --resume: the run in " << o.out
                                                               << " was started with other settings: " << differs
                                                               << "; resume it with the settings it was started with");
     }
+    if (st.contains("new_parameters")) new_parameters = st["new_parameters"].get<std::vector<std::string>>();
     epoch = st.at("epoch").get<int>();
     step = st.at("step").get<std::int64_t>();
     index_in_epoch = st.at("index_in_epoch").get<std::int64_t>();
@@ -248,12 +262,23 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     fs::remove(fs::path(o.out) / "log.csv");
     if (!o.quiet) std::printf("train: no checkpoint in %s: starting fresh\n", o.out.c_str());
   }
+  if (o.new_lr_scale != 1.0) {
+    const std::unordered_set<std::string> joined(new_parameters.begin(), new_parameters.end());
+    std::vector<float> scales;
+    for (const auto& n : net.named_parameters())
+      if (n.tensor->requires_grad()) scales.push_back(joined.count(n.name) ? float(o.new_lr_scale) : 1.f);
+    adam.set_lr_scales(std::move(scales));
+    if (!o.quiet)
+      std::printf("train: %zu parameter tensors new to the model train at %g x the learning rate\n", joined.size(),
+                  o.new_lr_scale);
+  }
   auto save = [&]() {
-    const json st = {{"epoch", epoch},
-                     {"step", step},
-                     {"index_in_epoch", index_in_epoch},
-                     {"intersections", trained},
-                     {"training", json::parse(train_json)}};
+    json st = {{"epoch", epoch},
+               {"step", step},
+               {"index_in_epoch", index_in_epoch},
+               {"intersections", trained},
+               {"training", json::parse(train_json)}};
+    if (!new_parameters.empty()) st["new_parameters"] = new_parameters;
     nn::save_checkpoint(ckpt.string(), net, adam, config_json, st.dump());
   };
   std::ofstream log(fs::path(o.out) / "log.csv", std::ios::app);

@@ -223,43 +223,92 @@ TEST(VulkanOps, OneSubmitPerForward) {
   EXPECT_NEAR(out[0], 0.1f * 32.f, 1e-4);
 }
 
+// Adam on the host in double precision: `steps` updates of p0 with the constant gradient g0.
+std::vector<double> adam_reference(const std::vector<float>& p0, const std::vector<float>& g0,
+                                   const nn::AdamOptions& opt, int steps) {
+  const std::size_t n = p0.size();
+  std::vector<double> p(p0.begin(), p0.end()), m(n, 0.0), v(n, 0.0);
+  for (int t = 1; t <= steps; ++t)
+    for (std::size_t i = 0; i < n; ++i) {
+      double g = g0[i] + (opt.decoupled ? 0.0 : opt.weight_decay * p[i]);
+      m[i] = opt.beta1 * m[i] + (1 - opt.beta1) * g;
+      v[i] = opt.beta2 * v[i] + (1 - opt.beta2) * g * g;
+      const double mh = m[i] / (1 - std::pow(double(opt.beta1), t));
+      const double vh = v[i] / (1 - std::pow(double(opt.beta2), t));
+      p[i] -= opt.lr * (mh / (std::sqrt(vh) + opt.eps) + (opt.decoupled ? opt.weight_decay * p[i] : 0.0));
+    }
+  return p;
+}
+
+std::vector<float> uniform_values(int64_t n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.f, 1.f);
+  std::vector<float> x(static_cast<std::size_t>(n));
+  for (auto& e : x) e = u(rng);
+  return x;
+}
+
+// Seeds w's gradient with g: d/dw sum(w * g) = g.
+void set_gradient(Tensor& w, const std::vector<float>& g) {
+  w.zero_grad();
+  backward(sum(mul(w, Tensor::from_host(w.backend(), {int64_t(g.size())}, std::span<const float>(g))), 0));
+}
+
 TEST(Adam, KernelMatchesHostReferenceOnBothBackends) {
   const int64_t n = 37;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(-1.f, 1.f);
-  std::vector<float> p0(n), g0(n);
-  for (auto& x : p0) x = u(rng);
-  for (auto& x : g0) x = u(rng);
+  const std::vector<float> p0 = uniform_values(n, 5), g0 = uniform_values(n, 6);
   for (bool decoupled : {false, true}) {
     nn::AdamOptions opt;
     opt.lr = 0.01f;
     opt.weight_decay = 0.1f;
     opt.decoupled = decoupled;
-    // Host reference for 3 steps with the same gradient.
-    std::vector<double> p(p0.begin(), p0.end()), m(n, 0.0), v(n, 0.0);
-    for (int t = 1; t <= 3; ++t)
-      for (int64_t i = 0; i < n; ++i) {
-        double g = g0[i] + (decoupled ? 0.0 : opt.weight_decay * p[i]);
-        m[i] = opt.beta1 * m[i] + (1 - opt.beta1) * g;
-        v[i] = opt.beta2 * v[i] + (1 - opt.beta2) * g * g;
-        const double mh = m[i] / (1 - std::pow(double(opt.beta1), t));
-        const double vh = v[i] / (1 - std::pow(double(opt.beta2), t));
-        p[i] -= opt.lr * (mh / (std::sqrt(vh) + opt.eps) + (decoupled ? opt.weight_decay * p[i] : 0.0));
-      }
+    const std::vector<double> p = adam_reference(p0, g0, opt, 3);
     cpu::CpuBackend cpu_be(1);
     for (Backend* be : {static_cast<Backend*>(&cpu_be), static_cast<Backend*>(&shared_vulkan())}) {
       Tensor w = Tensor::from_host(*be, {n}, std::span<const float>(p0));
       w.requires_grad_();
       nn::Adam adam({w}, opt);
       for (int t = 0; t < 3; ++t) {
-        w.zero_grad();
-        Tensor gsum = mul(w, Tensor::from_host(*be, {n}, std::span<const float>(g0)));
-        backward(sum(gsum, 0));  // d/dw sum(w * g0) = g0
+        set_gradient(w, g0);
         adam.step();
       }
       const std::vector<float> got = w.to_host();
       for (int64_t i = 0; i < n; ++i) EXPECT_NEAR(got[i], p[i], 1e-5) << be->name() << " element " << i;
     }
+  }
+}
+
+// A per-parameter learning-rate scale s makes that parameter's updates those of Adam at s x lr
+// (the decoupled decay scales with it); the others keep the plain rate.
+TEST(Adam, LearningRateScalesApplyPerParameter) {
+  const int64_t n = 19;
+  const std::vector<float> a0 = uniform_values(n, 7), b0 = uniform_values(n, 8), ga = uniform_values(n, 9),
+                           gb = uniform_values(n, 10);
+  nn::AdamOptions opt;
+  opt.lr = 0.01f;
+  opt.weight_decay = 0.05f;
+  opt.decoupled = true;
+  nn::AdamOptions scaled = opt;
+  scaled.lr = 0.04f;
+  const std::vector<double> want_a = adam_reference(a0, ga, opt, 3), want_b = adam_reference(b0, gb, scaled, 3);
+  cpu::CpuBackend be(1);
+  Tensor a = Tensor::from_host(be, {n}, std::span<const float>(a0)),
+         b = Tensor::from_host(be, {n}, std::span<const float>(b0));
+  a.requires_grad_();
+  b.requires_grad_();
+  nn::Adam adam({a, b}, opt);
+  EXPECT_THROW(adam.set_lr_scales({1.f}), Error);       // one scale per parameter
+  EXPECT_THROW(adam.set_lr_scales({1.f, 0.f}), Error);  // and each > 0
+  adam.set_lr_scales({1.f, 4.f});
+  for (int t = 0; t < 3; ++t) {
+    set_gradient(a, ga);
+    set_gradient(b, gb);
+    adam.step();
+  }
+  const std::vector<float> got_a = a.to_host(), got_b = b.to_host();
+  for (int64_t i = 0; i < n; ++i) {
+    EXPECT_NEAR(got_a[i], want_a[i], 1e-5) << "unscaled element " << i;
+    EXPECT_NEAR(got_b[i], want_b[i], 1e-5) << "scaled element " << i;
   }
 }
 

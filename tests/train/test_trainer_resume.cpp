@@ -1,10 +1,13 @@
 // The trainer's resume: a run stopped and resumed (even after a kill that lost its newest
 // checkpoint) ends with the same weights as a run straight through, and its log holds every
 // logged step once; --resume without a checkpoint says it starts fresh and drops the old rows.
+// And --init: parts its model lacks join at their start values, at their own learning rate.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -16,6 +19,7 @@
 #include "trafficloc/model/model_loading.hpp"
 #include "trafficloc/nn/adam.hpp"
 #include "trafficloc/nn/checkpoint.hpp"
+#include "trafficloc/nn/model_file.hpp"
 #include "trafficloc/train/trainer.hpp"
 #include "train_fixture.hpp"
 
@@ -241,6 +245,91 @@ TEST(TrainerInit, RefineBlocksJoinARunAndItsResumeKeepsThem) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("--fine-blocks 3"), std::string::npos) << e.what();
   }
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace trafficloc::train
+
+namespace trafficloc::train {
+namespace {
+
+using json = nlohmann::json;
+
+// The named tensors of a model or checkpoint file.
+std::map<std::string, std::vector<float>> tensors_of(const fs::path& file) {
+  std::map<std::string, std::vector<float>> out;
+  for (const nn::TensorRecord& r : nn::read_model_file(file.string()).tensors) out[r.name] = r.values;
+  return out;
+}
+
+double abs_sum(const std::vector<float>& x) {
+  double s = 0;
+  for (float e : x) s += std::abs(e);
+  return s;
+}
+
+// --new-lr-scale: the parameters --init's model lacks take Adam steps at the scaled rate (after
+// one step a zero-started convolution has moved 8x as far, every other parameter exactly as
+// far), the checkpoint names them, and a resume keeps the scale and refuses to drop it.
+TEST(TrainerInit, NewPartsTrainAtTheirOwnRateAndAResumeKeepsIt) {
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_init_lr_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  cpu::CpuBackend be(1);
+  const model::TrafficLocNet plain(nn::Scope::root(be, 4), test::tiny_config());
+  model::save_model(plain, (root / "plain.model").string(), false);
+  const auto run = [&](const std::string& name, double scale) {
+    TrainOptions o = tiny_run(root / name);
+    o.model.fine_blocks = 1;
+    o.init = (root / "plain.model").string();
+    o.new_lr_scale = scale;
+    o.max_steps = 1;
+    return o;
+  };
+  EXPECT_NO_THROW(train(run("plain_rate", 1.0), be));
+  EXPECT_NO_THROW(train(run("scaled", 8.0), be));
+  const auto plain_rate = tensors_of(root / "plain_rate" / "last.ckpt"),
+             scaled = tensors_of(root / "scaled" / "last.ckpt");
+  int joined = 0;
+  for (const auto& [name, values] : scaled) {
+    if (name.rfind("optimizer.", 0) == 0) continue;
+    if (name.rfind("fine_blocks.", 0) == 0) {
+      ++joined;
+      if (name.find("conv2.weight") != std::string::npos)  // zero at the start: the step itself
+        EXPECT_NEAR(abs_sum(values) / abs_sum(plain_rate.at(name)), 8.0, 1e-3) << name;
+    } else {
+      EXPECT_EQ(values, plain_rate.at(name)) << name << " is not new to the model but moved differently";
+    }
+  }
+  EXPECT_EQ(joined, 4);  // conv1 and conv2, weight and bias
+  const json state = json::parse(nn::read_model_file((root / "scaled" / "last.ckpt").string()).state_json);
+  ASSERT_TRUE(state.contains("new_parameters"));
+  for (const std::string& name : state["new_parameters"].get<std::vector<std::string>>())
+    EXPECT_EQ(name.rfind("fine_blocks.", 0), 0u) << name;
+  EXPECT_EQ(state["new_parameters"].size(), 4u);
+
+  // Resumed for a second step it equals a run of two steps; resumed without the scale it is refused.
+  TrainOptions resumed = run("scaled", 8.0);
+  resumed.resume = true;
+  TrainOptions without = resumed;
+  without.new_lr_scale = 1.0;
+  try {
+    train(without, be);
+    ADD_FAILURE() << "a resume without the run's learning-rate scale was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("new_lr_scale 8"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW(train(resumed, be));
+  TrainOptions straight = run("straight", 8.0);
+  straight.max_steps = 2;
+  EXPECT_NO_THROW(train(straight, be));
+  EXPECT_EQ(read_all(root / "scaled" / "last.ckpt"), read_all(root / "straight" / "last.ckpt"))
+      << "the resumed run lost its learning-rate scale";
+
+  TrainOptions no_init = tiny_run(root / "no_init");
+  no_init.new_lr_scale = 8.0;
+  EXPECT_THROW(train(no_init, be), Error);  // no --init: nothing is new
   fs::remove_all(root);
 }
 

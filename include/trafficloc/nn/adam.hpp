@@ -19,6 +19,10 @@ class Adam {
   void zero_grad();
   void set_lr(float lr) { options_.lr = lr; }
   float lr() const { return options_.lr; }
+  // Per-parameter multipliers of the learning rate (one per parameter, construction order;
+  // all 1 unless set), e.g. a larger rate for parts that join a settled model at zero.
+  void set_lr_scales(std::vector<float> scales);
+  const std::vector<float>& lr_scales() const { return lr_scales_; }
   int64_t steps() const { return t_; }
 
   // State for checkpoints: the parameters, first and second moments (one per parameter, in
@@ -32,6 +36,7 @@ class Adam {
 
  private:
   std::vector<tensor::Tensor> params_, m_, v_;
+  std::vector<float> lr_scales_;
   AdamOptions options_;
   int64_t t_ = 0;
 };

@@ -25,6 +25,10 @@ struct TrainOptions {
   int images_per_tile = 8;        // B
   int max_intersections = -1;     // use only the first n train intersections (-1: all)
   float lr = 5e-4f;
+  // Learning-rate multiplier of the parameters that --init's model does not have (the fine
+  // context head, refine blocks beyond its own): parts that join a settled model at zero grow
+  // too slowly at the small rate the rest needs. A resume keeps it for the same parameters.
+  double new_lr_scale = 1.0;
   int lr_halve_every = 5;         // epochs
   int warmup_steps = 0;           // linear warm-up of the learning rate
   double weight_decay = 0.05;     // decoupled (AdamW), as the authors train; 0: plain Adam
