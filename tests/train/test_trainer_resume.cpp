@@ -59,6 +59,17 @@ TrainOptions tiny_run(const fs::path& out) {
   return o;
 }
 
+// A fresh folder under the temporary directory holding plain.model: the tiny config's weights
+// without the optional parts (fine context, refine blocks).
+fs::path fresh_folder_with_plain_model(const std::string& name, Backend& be) {
+  const fs::path root = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  fs::create_directories(root);
+  const model::TrafficLocNet plain(nn::Scope::root(be, 4), test::tiny_config());
+  model::save_model(plain, (root / "plain.model").string(), false);
+  return root;
+}
+
 TEST(TrainerResume, OtherSettingsThanTheRunsAreRefused) {
   const fs::path root = fs::temp_directory_path() / ("trafficloc_resume_settings_" + std::to_string(::getpid()));
   fs::remove_all(root);
@@ -167,12 +178,8 @@ namespace {
 // --init from a model without the fine context into a run with it: the new head starts at its
 // own (zero) values; the other way round is refused, since the run would drop a trained head.
 TEST(TrainerInit, AModelWithoutTheFineContextStartsARunWithIt) {
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_init_context_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  fs::create_directories(root);
   cpu::CpuBackend be(1);
-  const model::TrafficLocNet plain(nn::Scope::root(be, 4), test::tiny_config());
-  model::save_model(plain, (root / "plain.model").string(), false);
+  const fs::path root = fresh_folder_with_plain_model("trafficloc_init_context", be);
   TrainOptions o = tiny_run(root / "with_context");
   o.model.fine_context = true;
   o.init = (root / "plain.model").string();
@@ -204,12 +211,8 @@ namespace {
 // --init from a model without refine blocks into a run with them starts them as the identity;
 // a model with more blocks than the run is refused, and so is a resume with other model options.
 TEST(TrainerInit, RefineBlocksJoinARunAndItsResumeKeepsThem) {
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_init_blocks_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  fs::create_directories(root);
   cpu::CpuBackend be(1);
-  const model::TrafficLocNet plain(nn::Scope::root(be, 4), test::tiny_config());
-  model::save_model(plain, (root / "plain.model").string(), false);
+  const fs::path root = fresh_folder_with_plain_model("trafficloc_init_blocks", be);
   TrainOptions o = tiny_run(root / "with_blocks");
   o.model.token_blocks = 1;
   o.model.fine_blocks = 2;
@@ -273,12 +276,8 @@ double abs_sum(const std::vector<float>& x) {
 // one step a zero-started convolution has moved 8x as far, every other parameter exactly as
 // far), the checkpoint names them, and a resume keeps the scale and refuses to drop it.
 TEST(TrainerInit, NewPartsTrainAtTheirOwnRateAndAResumeKeepsIt) {
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_init_lr_" + std::to_string(::getpid()));
-  fs::remove_all(root);
-  fs::create_directories(root);
   cpu::CpuBackend be(1);
-  const model::TrafficLocNet plain(nn::Scope::root(be, 4), test::tiny_config());
-  model::save_model(plain, (root / "plain.model").string(), false);
+  const fs::path root = fresh_folder_with_plain_model("trafficloc_init_lr", be);
   const auto run = [&](const std::string& name, double scale) {
     TrainOptions o = tiny_run(root / name);
     o.model.fine_blocks = 1;
@@ -296,8 +295,9 @@ TEST(TrainerInit, NewPartsTrainAtTheirOwnRateAndAResumeKeepsIt) {
     if (name.rfind("optimizer.", 0) == 0) continue;
     if (name.rfind("fine_blocks.", 0) == 0) {
       ++joined;
-      if (name.find("conv2.weight") != std::string::npos)  // zero at the start: the step itself
+      if (name.find("conv2.weight") != std::string::npos) {  // zero at the start: the step itself
         EXPECT_NEAR(abs_sum(values) / abs_sum(plain_rate.at(name)), 8.0, 1e-3) << name;
+      }
     } else {
       EXPECT_EQ(values, plain_rate.at(name)) << name << " is not new to the model but moved differently";
     }
