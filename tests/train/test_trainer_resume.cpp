@@ -59,6 +59,18 @@ TrainOptions tiny_run(const fs::path& out) {
   return o;
 }
 
+// train(o) must throw, and its message must name each of `named`; `accepted` says what a
+// run that did not throw wrongly accepted.
+void expect_refused(const TrainOptions& o, Backend& be, const std::vector<std::string>& named,
+                    const std::string& accepted) {
+  try {
+    train(o, be);
+    ADD_FAILURE() << accepted;
+  } catch (const Error& e) {
+    for (const std::string& n : named) EXPECT_NE(std::string(e.what()).find(n), std::string::npos) << e.what();
+  }
+}
+
 // A fresh folder under the temporary directory holding plain.model: the tiny config's weights
 // without the optional parts (fine context, refine blocks).
 fs::path fresh_folder_with_plain_model(const std::string& name, Backend& be) {
@@ -79,12 +91,7 @@ TEST(TrainerResume, OtherSettingsThanTheRunsAreRefused) {
   EXPECT_FALSE(train(o, be).finished);
   o.resume = true;
   o.lr *= 2;
-  try {
-    train(o, be);
-    ADD_FAILURE() << "a resume with another learning rate was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("lr"), std::string::npos) << e.what();
-  }
+  expect_refused(o, be, {"lr"}, "a resume with another learning rate was accepted");
   o.lr /= 2;
   o.epochs = 3;  // more epochs: the run goes on longer, allowed
   o.max_steps = 1;
@@ -160,12 +167,7 @@ TEST(TrainerResume, AMissingIntersectionOfTheRunIsNamed) {
       (root / "run" / "last.ckpt").string(), net, adam, model::to_json(o.model),
       R"({"epoch": 0, "step": 0, "index_in_epoch": 0, "intersections": ["old_town_02", "old_town_77"]})");
   o.resume = true;
-  try {
-    train(o, be);
-    ADD_FAILURE() << "resumed without one of its intersections";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("old_town_77"), std::string::npos) << e.what();
-  }
+  expect_refused(o, be, {"old_town_77"}, "resumed without one of its intersections");
   fs::remove_all(root);
 }
 
@@ -193,12 +195,7 @@ TEST(TrainerInit, AModelWithoutTheFineContextStartsARunWithIt) {
   TrainOptions back = tiny_run(root / "without");
   back.init = (root / "context.model").string();
   back.max_steps = 1;
-  try {
-    train(back, be);
-    ADD_FAILURE() << "a model with the fine context started a run without it";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--fine-context"), std::string::npos) << e.what();
-  }
+  expect_refused(back, be, {"--fine-context"}, "a model with the fine context started a run without it");
   fs::remove_all(root);
 }
 
@@ -223,13 +220,8 @@ TEST(TrainerInit, RefineBlocksJoinARunAndItsResumeKeepsThem) {
   TrainOptions other = o;  // the same run folder, resumed without its blocks
   other.resume = true;
   other.model.fine_blocks = 0;
-  try {
-    train(other, be);
-    ADD_FAILURE() << "a resume with other model options was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("model options"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("fine_blocks 2 (now absent)"), std::string::npos) << e.what();
-  }
+  expect_refused(other, be, {"model options", "fine_blocks 2 (now absent)"},
+                 "a resume with other model options was accepted");
   o.resume = true;
   o.max_steps = 1;
   EXPECT_NO_THROW(train(o, be));
@@ -242,12 +234,7 @@ TEST(TrainerInit, RefineBlocksJoinARunAndItsResumeKeepsThem) {
   fewer.model.fine_blocks = 2;
   fewer.init = (root / "three.model").string();
   fewer.max_steps = 1;
-  try {
-    train(fewer, be);
-    ADD_FAILURE() << "a model with 3 fine blocks started a run with 2";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("--fine-blocks 3"), std::string::npos) << e.what();
-  }
+  expect_refused(fewer, be, {"--fine-blocks 3"}, "a model with 3 fine blocks started a run with 2");
   fs::remove_all(root);
 }
 
@@ -314,12 +301,7 @@ TEST(TrainerInit, NewPartsTrainAtTheirOwnRateAndAResumeKeepsIt) {
   resumed.resume = true;
   TrainOptions without = resumed;
   without.new_lr_scale = 1.0;
-  try {
-    train(without, be);
-    ADD_FAILURE() << "a resume without the run's learning-rate scale was accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("new_lr_scale 8"), std::string::npos) << e.what();
-  }
+  expect_refused(without, be, {"new_lr_scale 8"}, "a resume without the run's learning-rate scale was accepted");
   EXPECT_NO_THROW(train(resumed, be));
   TrainOptions straight = run("straight", 8.0);
   straight.max_steps = 2;
