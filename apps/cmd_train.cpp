@@ -44,6 +44,13 @@ int run_train(const Args& args) {
                      "blocks) by this, so zero-started parts grow beside a settled model",
                      "1", 0),
        integer_option("warmup", "linear learning-rate warm-up over this many steps", "0", 0),
+       integer_option("lr-anneal-steps",
+                      "decay the learning rate linearly to zero at this step of the run (pairs, counted from its "
+                      "start); the run ends there (0: off)",
+                      "0", 0),
+       integer_option("accumulate",
+                      "pairs per optimizer update: their gradients are averaged, then clipped, then one Adam step", "1",
+                      1, 4096),
        integer_option("pairs", "kappa: sampled ground-truth pairs per step", "64", 2),
        number_option("max-minutes", "stop with a checkpoint after this many minutes (-1: no limit)", "-1", -1),
        integer_option("max-steps", "stop with a checkpoint after this many steps (0: no limit)", "0", 0),
@@ -105,6 +112,8 @@ int run_train(const Args& args) {
   o.lr_halve_every = p.get_int("lr-halve-every");
   o.losses.pairs = p.get_int("pairs");
   o.warmup_steps = p.get_int("warmup");
+  o.lr_anneal_steps = p.get_integer("lr-anneal-steps");
+  o.accumulate = p.get_int("accumulate");
   o.clip_grad_norm = p.get_double("clip-grad");
   o.weight_decay = p.get_double("weight-decay");
   o.new_lr_scale = p.get_double("new-lr-scale");

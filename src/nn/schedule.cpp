@@ -16,4 +16,10 @@ float warmup_lr(float lr, int64_t step, int64_t warmup) {
   return lr * float(step + 1) / float(warmup);
 }
 
+float linear_decay_lr(float lr, int64_t step, int64_t total) {
+  TL_CHECK(total > 0 && step >= 0, "linear_decay_lr: bad step " << step << " of " << total);
+  if (step >= total) return 0.f;
+  return float(double(lr) * (1.0 - double(step) / double(total)));
+}
+
 }  // namespace trafficloc::nn

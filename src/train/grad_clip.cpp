@@ -35,17 +35,21 @@ double grad_norm(const std::vector<Tensor>& parameters) {
   return std::sqrt(double(total.front()));
 }
 
+void scale_gradients(const std::vector<Tensor>& parameters, double factor) {
+  NoGradGuard ng;
+  for (const Tensor& p : parameters) {
+    const Tensor g = p.grad();
+    if (g.defined() && p.autograd_meta()) p.autograd_meta()->grad = scale(g, float(factor));
+  }
+}
+
 ClipResult clip_grad_norm(const std::vector<Tensor>& parameters, double max_norm) {
   TL_CHECK(max_norm > 0, "clip_grad_norm: the limit must be positive, got " << max_norm);
   ClipResult r;
   r.norm = grad_norm(parameters);
   const double factor = max_norm / (r.norm + 1e-6);
   if (!(factor < 1.0)) return r;
-  NoGradGuard ng;
-  for (const Tensor& p : parameters) {
-    const Tensor g = p.grad();
-    if (g.defined() && p.autograd_meta()) p.autograd_meta()->grad = scale(g, float(factor));
-  }
+  scale_gradients(parameters, factor);
   r.clipped = true;
   return r;
 }

@@ -79,6 +79,8 @@ std::string options_json(const TrainOptions& o) {
   // Only when on, so that runs started before the option existed keep their settings.
   if (o.sampling.camera_effects) j["camera_effects"] = true;
   if (o.new_lr_scale != 1.0) j["new_lr_scale"] = o.new_lr_scale;
+  if (o.lr_anneal_steps > 0) j["lr_anneal_steps"] = o.lr_anneal_steps;
+  if (o.accumulate != 1) j["accumulate"] = o.accumulate;
   return j.dump();
 }
 
@@ -110,6 +112,9 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   TL_CHECK(
       o.new_lr_scale == 1.0 || !o.init.empty() || o.resume,
       "train: a learning-rate scale of new parameters needs --init (the parameters its model lacks are the new ones)");
+  TL_CHECK(o.accumulate >= 1 && o.accumulate <= 4096,
+           "train: pairs per update (--accumulate) must be in 1..4096, got " << o.accumulate);
+  TL_CHECK(o.lr_anneal_steps >= 0, "train: the annealing length must be >= 0 (0: off), got " << o.lr_anneal_steps);
   io::Dataset data(o.data);
   const auto split = data.index().splits.find("train");
   TL_CHECK(split != data.index().splits.end() && !split->second.empty(), "train: dataset " << o.data << " has no train split");
@@ -302,6 +307,27 @@ TrainReport train(const TrainOptions& o, Backend& be) {
   StepLosses avg;
   int avg_n = 0;
   double norm_sum = 0, clipped_steps = 0;  // mean gradient norm (before clipping), share clipped
+  int updates_in_row = 0;                  // optimizer updates since the last log row
+  int pending = 0;                         // pairs whose gradients wait for the next update
+  std::int64_t saved_at = step;            // the step of the newest checkpoint
+  float update_lr = 0;                     // the rate at the first pair of the update
+  // The learning rate at a step: the epoch's, warmed up, annealed.
+  const auto lr_at = [&](float epoch_lr, std::int64_t at) {
+    float lr = o.warmup_steps > 0 ? nn::warmup_lr(epoch_lr, at, o.warmup_steps) : epoch_lr;
+    if (o.lr_anneal_steps > 0) lr = nn::linear_decay_lr(lr, at, o.lr_anneal_steps);
+    return lr;
+  };
+  const auto annealed = [&] { return o.lr_anneal_steps > 0 && step >= o.lr_anneal_steps; };
+  const auto finish = [&](bool finished) {
+    report.steps = step;
+    report.epochs_done = epoch;
+    report.finished = finished;
+    report.seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    report.samples_per_second =
+        steps_this_run / std::max(1e-9, std::chrono::duration<double>(clock::now() - run_start).count());
+    return report;
+  };
+  if (annealed()) return finish(true);  // a resume of a run that has annealed: nothing left
   for (; epoch < o.epochs; ++epoch, index_in_epoch = 0) {
     const std::vector<Pair> pairs = epoch_pairs(images_of_tile, o.images_per_tile, o.seed, epoch);
     const float epoch_lr = nn::step_decay_lr(o.lr, epoch, o.lr_halve_every, 0.5f);
@@ -317,57 +343,75 @@ TrainReport train(const TrainOptions& o, Backend& be) {
                                                     ir.T_cam_world, sc.map, sc.tiles[std::size_t(pr.tile)], o.sampling,
                                                     sample_seed);
       std::mt19937_64 rng(sample_seed ^ 0x5bd1e995ull);
-      adam.set_lr(o.warmup_steps > 0 ? nn::warmup_lr(epoch_lr, step, o.warmup_steps) : epoch_lr);
-      adam.zero_grad();
-      const StepLosses l = train_step(net, s, o.losses, rng);
-      const ClipResult clip = o.clip_grad_norm > 0 ? clip_grad_norm(adam.parameters(), o.clip_grad_norm)
-                                                   : ClipResult{grad_norm(adam.parameters()), false};
-      adam.step();
+      if (pending == 0) {
+        adam.zero_grad();
+        update_lr = lr_at(epoch_lr, step);
+      }
+      const StepLosses l = train_step(net, s, o.losses, rng);  // adds this pair's gradients
+      ++pending;
       ++step;
       ++steps_this_run;
+      // Updates end every `accumulate` pairs of the epoch, at its last pair and where the
+      // learning rate reaches zero, so checkpoints (taken between updates) resume exactly.
+      const bool last_of_epoch = index_in_epoch + 1 == std::int64_t(pairs.size());
+      if ((index_in_epoch + 1) % o.accumulate == 0 || last_of_epoch || annealed()) {
+        if (pending > 1) scale_gradients(adam.parameters(), 1.0 / pending);
+        const ClipResult clip = o.clip_grad_norm > 0 ? clip_grad_norm(adam.parameters(), o.clip_grad_norm)
+                                                     : ClipResult{grad_norm(adam.parameters()), false};
+        adam.set_lr(update_lr);
+        adam.step();
+        pending = 0;
+        norm_sum += clip.norm;
+        clipped_steps += clip.clipped ? 1 : 0;
+        ++updates_in_row;
+      }
       const double elapsed = std::chrono::duration<double>(clock::now() - run_start).count();
       const double rate = steps_this_run / std::max(elapsed, 1e-9);
       avg.gal += l.gal, avg.frustum += l.frustum, avg.coarse += l.coarse, avg.dta += l.dta;
       avg.fine_ce += l.fine_ce, avg.fine_l2 += l.fine_l2, avg.visible += l.visible, avg.pairs += l.pairs;
       avg.coarse_ce += l.coarse_ce;
-      norm_sum += clip.norm;
-      clipped_steps += clip.clipped ? 1 : 0;
       ++avg_n;
       if (step % 20 == 0) {
         const double n = avg_n;
         log << step << ',' << epoch << ',' << adam.lr() << ',' << avg.total() / n << ',' << avg.gal / n << ','
             << avg.frustum / n << ',' << avg.coarse / n << ',' << avg.dta / n << ',' << avg.fine_ce / n << ','
             << avg.fine_l2 / n << ',' << avg.visible / n << ',' << avg.pairs / n << ',' << rate << ','
-            << avg.coarse_ce / n << ',' << norm_sum / n << ',' << clipped_steps / n << '\n';
+            << avg.coarse_ce / n << ',' << norm_sum / std::max(updates_in_row, 1) << ','
+            << clipped_steps / std::max(updates_in_row, 1) << '\n';
         log.flush();
         if (!o.quiet) {
-          const double left = double(pairs.size() - index_in_epoch) + double(o.epochs - epoch - 1) * double(pairs.size());
-          std::printf("epoch %d/%d  step %lld  [%lld/%zu]  loss %.3f (gal %.3f frus %.3f icl %.3f dta %.3f fce %.3f fl2 %.3f)"
-                      "  |grad| %.3f  %.2f samples/s  eta %.0f min\n",
-                      epoch + 1, o.epochs, (long long)step, (long long)index_in_epoch + 1, pairs.size(), avg.total() / n,
-                      avg.gal / n, avg.frustum / n, avg.coarse / n, avg.dta / n, avg.fine_ce / n, avg.fine_l2 / n, norm_sum / n,
-                      rate, left / rate / 60);
+          double left = double(pairs.size() - index_in_epoch) + double(o.epochs - epoch - 1) * double(pairs.size());
+          if (o.lr_anneal_steps > 0) left = std::min(left, double(o.lr_anneal_steps - step));
+          if (o.max_steps > 0) left = std::min(left, double(o.max_steps - steps_this_run));
+          std::printf(
+              "epoch %d/%d  step %lld  [%lld/%zu]  loss %.3f (gal %.3f frus %.3f icl %.3f dta %.3f fce %.3f fl2 %.3f)"
+              "  |grad| %.3f  %.2f samples/s  eta %.0f min\n",
+              epoch + 1, o.epochs, (long long)step, (long long)index_in_epoch + 1, pairs.size(), avg.total() / n,
+              avg.gal / n, avg.frustum / n, avg.coarse / n, avg.dta / n, avg.fine_ce / n, avg.fine_l2 / n,
+              norm_sum / std::max(updates_in_row, 1), rate, left / rate / 60);
           std::fflush(stdout);
         }
         avg = {};
         avg_n = 0;
         norm_sum = 0;
         clipped_steps = 0;
+        updates_in_row = 0;
       }
+      if (pending > 0) continue;  // checkpoints and stops wait for the end of the update
       const bool out_of_time =
           (o.max_minutes > 0 && elapsed > o.max_minutes * 60) || (o.max_steps > 0 && steps_this_run >= o.max_steps);
-      if (step % o.checkpoint_every == 0 || out_of_time) {
+      // The first update to end at or after each multiple of checkpoint_every saves.
+      if (step / o.checkpoint_every > saved_at / o.checkpoint_every || out_of_time || annealed()) {
         ++index_in_epoch;
         save();
         --index_in_epoch;
+        saved_at = step;
       }
-      if (out_of_time) {
-        report.steps = step;
-        report.epochs_done = epoch;
-        report.seconds = std::chrono::duration<double>(clock::now() - t0).count();
-        report.samples_per_second = rate;
-        return report;
+      if (annealed()) {
+        if (!o.quiet) std::printf("train: the learning rate reached zero at step %lld\n", (long long)step);
+        return finish(true);
       }
+      if (out_of_time) return finish(false);
     }
     // End of an epoch: a checkpoint positioned at the next epoch and this epoch's weights.
     ++epoch;
@@ -387,12 +431,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
     }
     --epoch;
   }
-  report.steps = step;
-  report.epochs_done = o.epochs;
-  report.finished = true;
-  report.seconds = std::chrono::duration<double>(clock::now() - t0).count();
-  report.samples_per_second = steps_this_run / std::max(1e-9, std::chrono::duration<double>(clock::now() - run_start).count());
-  return report;
+  return finish(true);
 }
 
 }  // namespace trafficloc::train

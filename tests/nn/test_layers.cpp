@@ -89,5 +89,14 @@ TEST(Schedule, StepDecayAndWarmup) {
   EXPECT_THROW(step_decay_lr(1.f, 1, 0, 0.5f), Error);
 }
 
+TEST(Schedule, LinearDecayReachesZeroAtTheEnd) {
+  EXPECT_FLOAT_EQ(linear_decay_lr(2.f, 0, 4), 2.f);
+  EXPECT_FLOAT_EQ(linear_decay_lr(2.f, 1, 4), 1.5f);
+  EXPECT_FLOAT_EQ(linear_decay_lr(2.f, 3, 4), 0.5f);
+  EXPECT_EQ(linear_decay_lr(2.f, 4, 4), 0.f);
+  EXPECT_EQ(linear_decay_lr(2.f, 9, 4), 0.f);
+  EXPECT_THROW(linear_decay_lr(1.f, 0, 0), Error);
+}
+
 }  // namespace
 }  // namespace trafficloc::nn

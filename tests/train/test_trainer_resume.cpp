@@ -1,7 +1,8 @@
 // The trainer's resume: a run stopped and resumed (even after a kill that lost its newest
 // checkpoint) ends with the same weights as a run straight through, and its log holds every
 // logged step once; --resume without a checkpoint says it starts fresh and drops the old rows.
-// And --init: parts its model lacks join at their start values, at their own learning rate.
+// And --init: parts its model lacks join at their start values, at their own learning rate; and
+// the update schedule: gradients of several pairs accumulated into one step, the rate annealed.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -312,6 +313,122 @@ TEST(TrainerInit, NewPartsTrainAtTheirOwnRateAndAResumeKeepsIt) {
   TrainOptions no_init = tiny_run(root / "no_init");
   no_init.new_lr_scale = 8.0;
   EXPECT_THROW(train(no_init, be), Error);  // no --init: nothing is new
+  fs::remove_all(root);
+}
+
+// The log's learning-rate column: step -> rate of the update that ended at that step.
+std::map<long long, double> logged_lr(const fs::path& run) {
+  std::ifstream f(run / "log.csv");
+  std::map<long long, double> lr;
+  std::string line;
+  std::getline(f, line);  // header: step,epoch,lr,...
+  while (std::getline(f, line)) {
+    std::stringstream row(line);
+    std::string step, epoch, rate;
+    std::getline(row, step, ',');
+    std::getline(row, epoch, ',');
+    std::getline(row, rate, ',');
+    lr[std::stoll(step)] = std::stod(rate);
+  }
+  return lr;
+}
+
+// --accumulate 2: one Adam step on the mean of two pairs' gradients. After its first step Adam's
+// first moment is (1 - beta1) g = 0.1 g. A run at rate 0 (its weights stay put, so its second
+// pair sees the same weights) gives m1 = 0.1 g_a after one step, m2 = 0.9 m1 + 0.1 g_b after
+// two, so the accumulated run must hold 0.1 (g_a + g_b) / 2 = (0.1 m1 + m2) / 2.
+TEST(TrainerUpdates, AccumulatedPairsTakeOneStepOnTheirMeanGradient) {
+  cpu::CpuBackend be(1);
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_accumulate_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const auto plain_steps = [&](const std::string& name) {
+    TrainOptions o = tiny_run(root / name);
+    o.clip_grad_norm = 0;  // the mean itself, not a clipped one
+    o.weight_decay = 0;
+    return o;
+  };
+  TrainOptions accumulated = plain_steps("accumulated");
+  accumulated.accumulate = 2;
+  accumulated.max_steps = 2;
+  EXPECT_NO_THROW(train(accumulated, be));
+  TrainOptions still = plain_steps("still");
+  still.lr = 0;
+  still.max_steps = 1;
+  EXPECT_NO_THROW(train(still, be));
+  const auto one = tensors_of(root / "still" / "last.ckpt");
+  still.resume = true;
+  EXPECT_NO_THROW(train(still, be));
+  const auto two = tensors_of(root / "still" / "last.ckpt");
+  const auto acc = tensors_of(root / "accumulated" / "last.ckpt");
+  EXPECT_EQ(acc.at("optimizer.t").front(), 1.f);  // one update for two pairs
+  EXPECT_EQ(two.at("optimizer.t").front(), 2.f);
+  int compared = 0;
+  double largest = 0;
+  for (const auto& [name, m] : acc) {
+    if (name.rfind("optimizer.m.", 0) != 0) continue;
+    ++compared;
+    for (std::size_t i = 0; i < m.size(); ++i) {
+      const double expected = (0.1 * one.at(name)[i] + two.at(name)[i]) / 2;
+      largest = std::max(largest, std::abs(expected));
+      EXPECT_NEAR(m[i], expected, 1e-5 * std::abs(expected) + 1e-9) << name << "[" << i << "]";
+      if (::testing::Test::HasFailure()) break;
+    }
+  }
+  EXPECT_GT(compared, 10);
+  EXPECT_GT(largest, 1e-6);  // the gradients are not all zero
+  fs::remove_all(root);
+}
+
+// With 3 pairs per update (which divides neither the checkpoint period of 20 nor the epoch of
+// 54 pairs), a run stopped after 10 steps stops at the end of its update (12) and, resumed to
+// 24, ends byte for byte as a run straight to 24, each logged step once.
+TEST(TrainerUpdates, AnAccumulatingRunStopsBetweenUpdatesAndResumesExactly) {
+  cpu::CpuBackend be(1);
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_accumulate_resume_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  const auto run = [&](const std::string& name, std::int64_t steps) {
+    TrainOptions o = tiny_run(root / name);
+    o.accumulate = 3;
+    o.max_steps = steps;
+    return o;
+  };
+  const TrainReport first = train(run("stopped", 10), be);
+  EXPECT_EQ(first.steps, 12);
+  EXPECT_FALSE(first.finished);
+  TrainOptions resumed = run("stopped", 12);
+  resumed.resume = true;
+  TrainOptions other_accumulation = resumed;
+  other_accumulation.accumulate = 2;
+  expect_refused(other_accumulation, be, {"accumulate 3"}, "a resume with another accumulation was accepted");
+  EXPECT_EQ(train(resumed, be).steps, 24);
+  EXPECT_EQ(train(run("straight", 24), be).steps, 24);
+  EXPECT_EQ(read_all(root / "stopped" / "last.ckpt"), read_all(root / "straight" / "last.ckpt"));
+  EXPECT_EQ(logged_steps(root / "stopped"), logged_steps(root / "straight"));
+  fs::remove_all(root);
+}
+
+// --lr-anneal-steps 40: the rate of the update starting at step s is lr (1 - s / 40); the run
+// ends at step 40 as finished, and a resume of it has nothing left to train.
+TEST(TrainerUpdates, AnnealingDecaysTheRateToZeroAndEndsTheRun) {
+  cpu::CpuBackend be(1);
+  const fs::path root = fs::temp_directory_path() / ("trafficloc_anneal_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  TrainOptions o = tiny_run(root / "annealed");
+  o.lr = 1e-3f;
+  o.lr_anneal_steps = 40;
+  const TrainReport r = train(o, be);
+  EXPECT_TRUE(r.finished);
+  EXPECT_EQ(r.steps, 40);
+  const auto lr = logged_lr(root / "annealed");
+  ASSERT_EQ(lr.size(), 2u);
+  EXPECT_NEAR(lr.at(20), 1e-3 * (1 - 19.0 / 40), 1e-9);
+  EXPECT_NEAR(lr.at(40), 1e-3 * (1 - 39.0 / 40), 1e-9);
+  const std::string done = read_all(root / "annealed" / "last.ckpt");
+  o.resume = true;
+  const TrainReport again = train(o, be);
+  EXPECT_TRUE(again.finished);
+  EXPECT_EQ(again.steps, 40);
+  EXPECT_EQ(read_all(root / "annealed" / "last.ckpt"), done);
   fs::remove_all(root);
 }
 

@@ -22,4 +22,7 @@ struct ClipResult {
 // gradients are left untouched, bit for bit.
 ClipResult clip_grad_norm(const std::vector<tensor::Tensor>& parameters, double max_norm);
 
+// Multiplies every gradient of `parameters` by `factor` (the mean of accumulated gradients).
+void scale_gradients(const std::vector<tensor::Tensor>& parameters, double factor);
+
 }  // namespace trafficloc::train

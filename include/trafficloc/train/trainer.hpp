@@ -31,6 +31,13 @@ struct TrainOptions {
   double new_lr_scale = 1.0;
   int lr_halve_every = 5;         // epochs
   int warmup_steps = 0;           // linear warm-up of the learning rate
+  // Linear decay of the learning rate to zero at this step of the run (counted in pairs, like
+  // every step figure); the run ends there. 0: off.
+  std::int64_t lr_anneal_steps = 0;
+  // Pairs per optimizer update: their gradients are averaged, then clipped, then one Adam step.
+  // Steps still count pairs; a checkpoint or a stop waits for the end of an update, and the
+  // last update of an epoch takes the pairs left. 1: a step per pair.
+  int accumulate = 1;
   double weight_decay = 0.05;     // decoupled (AdamW), as the authors train; 0: plain Adam
   // Clip the global gradient norm of all trainable parameters to this before each Adam step
   // (the authors' code: 0.5); 0: no clipping. The norm is logged either way.
