@@ -101,6 +101,17 @@ void cut_log_after(const fs::path& log, std::int64_t step) {
   fs::rename(tmp, log);
 }
 
+// One optimizer update on the gradients that `pairs` pairs have added up: their mean, clipped to
+// `clip_norm` (0: not clipped), one Adam step at `lr`. Returns the norm before clipping.
+ClipResult apply_update(nn::Adam& adam, int pairs, double clip_norm, float lr) {
+  if (pairs > 1) scale_gradients(adam.parameters(), 1.0 / pairs);
+  const ClipResult clip =
+      clip_norm > 0 ? clip_grad_norm(adam.parameters(), clip_norm) : ClipResult{grad_norm(adam.parameters()), false};
+  adam.set_lr(lr);
+  adam.step();
+  return clip;
+}
+
 }  // namespace
 
 TrainReport train(const TrainOptions& o, Backend& be) {
@@ -355,11 +366,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
       // learning rate reaches zero, so checkpoints (taken between updates) resume exactly.
       const bool last_of_epoch = index_in_epoch + 1 == std::int64_t(pairs.size());
       if ((index_in_epoch + 1) % o.accumulate == 0 || last_of_epoch || annealed()) {
-        if (pending > 1) scale_gradients(adam.parameters(), 1.0 / pending);
-        const ClipResult clip = o.clip_grad_norm > 0 ? clip_grad_norm(adam.parameters(), o.clip_grad_norm)
-                                                     : ClipResult{grad_norm(adam.parameters()), false};
-        adam.set_lr(update_lr);
-        adam.step();
+        const ClipResult clip = apply_update(adam, pending, o.clip_grad_norm, update_lr);
         pending = 0;
         norm_sum += clip.norm;
         clipped_steps += clip.clipped ? 1 : 0;
