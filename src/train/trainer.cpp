@@ -379,12 +379,11 @@ TrainReport train(const TrainOptions& o, Backend& be) {
       avg.coarse_ce += l.coarse_ce;
       ++avg_n;
       if (step % 20 == 0) {
-        const double n = avg_n;
+        const double n = avg_n, updates = std::max(updates_in_row, 1);
         log << step << ',' << epoch << ',' << adam.lr() << ',' << avg.total() / n << ',' << avg.gal / n << ','
             << avg.frustum / n << ',' << avg.coarse / n << ',' << avg.dta / n << ',' << avg.fine_ce / n << ','
             << avg.fine_l2 / n << ',' << avg.visible / n << ',' << avg.pairs / n << ',' << rate << ','
-            << avg.coarse_ce / n << ',' << norm_sum / std::max(updates_in_row, 1) << ','
-            << clipped_steps / std::max(updates_in_row, 1) << '\n';
+            << avg.coarse_ce / n << ',' << norm_sum / updates << ',' << clipped_steps / updates << '\n';
         log.flush();
         if (!o.quiet) {
           double left = double(pairs.size() - index_in_epoch) + double(o.epochs - epoch - 1) * double(pairs.size());
@@ -395,7 +394,7 @@ TrainReport train(const TrainOptions& o, Backend& be) {
               "  |grad| %.3f  %.2f samples/s  eta %.0f min\n",
               epoch + 1, o.epochs, (long long)step, (long long)index_in_epoch + 1, pairs.size(), avg.total() / n,
               avg.gal / n, avg.frustum / n, avg.coarse / n, avg.dta / n, avg.fine_ce / n, avg.fine_l2 / n,
-              norm_sum / std::max(updates_in_row, 1), rate, left / rate / 60);
+              norm_sum / updates, rate, left / rate / 60);
           std::fflush(stdout);
         }
         avg = {};

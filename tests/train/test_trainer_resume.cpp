@@ -72,11 +72,18 @@ void expect_refused(const TrainOptions& o, Backend& be, const std::vector<std::s
   }
 }
 
+// The path of an empty folder under the temporary directory, unique to this process; whatever
+// an earlier run left there is removed (the test creates the folder or lets train() do it).
+fs::path fresh_folder(const std::string& name) {
+  const fs::path root = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+  fs::remove_all(root);
+  return root;
+}
+
 // A fresh folder under the temporary directory holding plain.model: the tiny config's weights
 // without the optional parts (fine context, refine blocks).
 fs::path fresh_folder_with_plain_model(const std::string& name, Backend& be) {
-  const fs::path root = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const fs::path root = fresh_folder(name);
   fs::create_directories(root);
   const model::TrafficLocNet plain(nn::Scope::root(be, 4), test::tiny_config());
   model::save_model(plain, (root / "plain.model").string(), false);
@@ -84,8 +91,7 @@ fs::path fresh_folder_with_plain_model(const std::string& name, Backend& be) {
 }
 
 TEST(TrainerResume, OtherSettingsThanTheRunsAreRefused) {
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_resume_settings_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("trafficloc_resume_settings");
   cpu::CpuBackend be(1);
   TrainOptions o = tiny_run(root);
   o.max_steps = 2;
@@ -101,8 +107,7 @@ TEST(TrainerResume, OtherSettingsThanTheRunsAreRefused) {
 }
 
 TEST(TrainerResume, KilledAndResumedRunEqualsAStraightRunAndLogsEachStepOnce) {
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_resume_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("trafficloc_resume");
   cpu::CpuBackend be(1);
   const TrainReport straight = train(tiny_run(root / "straight"), be);
   ASSERT_TRUE(straight.finished);
@@ -134,8 +139,7 @@ TEST(TrainerResume, KilledAndResumedRunEqualsAStraightRunAndLogsEachStepOnce) {
 }
 
 TEST(TrainerResume, WithoutACheckpointItStartsFreshAndDropsTheOldRows) {
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_fresh_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("trafficloc_fresh");
   fs::create_directories(root / "run");
   // A run killed before its first checkpoint: a log with rows, no last.ckpt.
   std::ofstream(root / "run" / "log.csv") << "step,epoch,lr\n20,0,0.0005\n";
@@ -157,8 +161,7 @@ TEST(TrainerResume, WithoutACheckpointItStartsFreshAndDropsTheOldRows) {
 // A resumed run trains on the intersections it started with: one missing from the (regenerated)
 // dataset is an error that names it, not a run on other pairs.
 TEST(TrainerResume, AMissingIntersectionOfTheRunIsNamed) {
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_missing_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("trafficloc_missing");
   fs::create_directories(root / "run");
   TrainOptions o = tiny_run(root / "run");
   cpu::CpuBackend be(1);
@@ -339,8 +342,7 @@ std::map<long long, double> logged_lr(const fs::path& run) {
 // two, so the accumulated run must hold 0.1 (g_a + g_b) / 2 = (0.1 m1 + m2) / 2.
 TEST(TrainerUpdates, AccumulatedPairsTakeOneStepOnTheirMeanGradient) {
   cpu::CpuBackend be(1);
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_accumulate_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("trafficloc_accumulate");
   const auto plain_steps = [&](const std::string& name) {
     TrainOptions o = tiny_run(root / name);
     o.clip_grad_norm = 0;  // the mean itself, not a clipped one
@@ -384,8 +386,7 @@ TEST(TrainerUpdates, AccumulatedPairsTakeOneStepOnTheirMeanGradient) {
 // 24, ends byte for byte as a run straight to 24, each logged step once.
 TEST(TrainerUpdates, AnAccumulatingRunStopsBetweenUpdatesAndResumesExactly) {
   cpu::CpuBackend be(1);
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_accumulate_resume_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("trafficloc_accumulate_resume");
   const auto run = [&](const std::string& name, std::int64_t steps) {
     TrainOptions o = tiny_run(root / name);
     o.accumulate = 3;
@@ -411,8 +412,7 @@ TEST(TrainerUpdates, AnAccumulatingRunStopsBetweenUpdatesAndResumesExactly) {
 // ends at step 40 as finished, and a resume of it has nothing left to train.
 TEST(TrainerUpdates, AnnealingDecaysTheRateToZeroAndEndsTheRun) {
   cpu::CpuBackend be(1);
-  const fs::path root = fs::temp_directory_path() / ("trafficloc_anneal_" + std::to_string(::getpid()));
-  fs::remove_all(root);
+  const fs::path root = fresh_folder("trafficloc_anneal");
   TrainOptions o = tiny_run(root / "annealed");
   o.lr = 1e-3f;
   o.lr_anneal_steps = 40;
