@@ -7,6 +7,6 @@ trafficloc_add_module(localize
   PUBLIC_LIBS trafficloc::model trafficloc::pose trafficloc::image_io
   PRIVATE_LIBS opencv_core opencv_imgproc nlohmann_json::nlohmann_json)
 trafficloc_add_module(evaluation
-  SOURCES evaluation.cpp pose_floor.cpp
+  SOURCES evaluation.cpp pose_floor.cpp eval_comparison.cpp
   PUBLIC_LIBS trafficloc::localize trafficloc::io
   PRIVATE_LIBS opencv_core opencv_imgproc nlohmann_json::nlohmann_json)

@@ -187,6 +187,8 @@ cli_usage(eval_unknown_option "${nope}" eval --data d --nope)
 cli_usage(eval_stray "${stray}" eval --data d stray)
 cli_usage(eval_every "--every expects an integer >= 1, got '0'" eval --data d --every 0)
 cli_usage(eval_focal "--focal expects gt or estimated, got 'maybe'" eval --data d --focal maybe)
+cli_usage(eval_compare_one_folder "expected two eval --out folders" eval compare only_one)
+cli_usage(eval_compare_bootstrap "--bootstrap expects an integer in 1..1000000, got '0'" eval compare a b --bootstrap 0)
 cli_usage(eval_matches_unknown_option "${nope}" eval matches --data d --nope)
 cli_usage(eval_matches_stray "${stray}" eval matches --data d stray)
 cli_usage(eval_matches_threshold "--frustum-threshold expects a number in [0, 1], got '1.5'" eval matches --data d --frustum-threshold 1.5)
@@ -214,6 +216,9 @@ set_tests_properties(cli.failed_runs_leave_nothing PROPERTIES FIXTURES_REQUIRED 
 add_test(NAME cli.user_data_is_kept
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/user_data_is_kept.sh ${cli} ${CMAKE_CURRENT_BINARY_DIR}/user_data ${small})
 set_tests_properties(cli.user_data_is_kept PROPERTIES FIXTURES_REQUIRED small_dataset TIMEOUT 600)
+
+# eval compare: two evaluations side by side (hand-written images CSVs).
+add_test(NAME cli.eval_compare COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/eval_compare.sh ${cli} ${CMAKE_CURRENT_BINARY_DIR}/eval_compare)
 
 add_test(NAME cli.localize_refusals
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/localize_refusals.sh ${cli} ${CMAKE_CURRENT_BINARY_DIR}/refusals ${inter}/map.pcd

@@ -5,7 +5,7 @@
 trafficloc_add_test(test_localize
   SOURCES localize_fixture.cpp test_ground_truth_free.cpp test_eval_summary.cpp test_localize_json.cpp
           test_trained_tiny.cpp test_foreign_dataset.cpp test_verdict.cpp test_pose_score.cpp test_guided_matching.cpp test_vulkan_localize.cpp
-          test_map_file.cpp test_pose_floor.cpp
+          test_map_file.cpp test_pose_floor.cpp test_eval_comparison.cpp
           ${PROJECT_SOURCE_DIR}/tests/train/train_fixture.cpp
           ${PROJECT_SOURCE_DIR}/apps/localize_report.cpp
   LIBS trafficloc::localize trafficloc::evaluation trafficloc::train trafficloc::sim trafficloc::cpu trafficloc::vk nlohmann_json::nlohmann_json
