@@ -30,7 +30,8 @@ vk::ContextOptions vulkan_options(const ArgParser& parser) {
 OptionSpec precision_option() {
   return choice_option("precision",
                        "storage of the network's weights and activations: fp16 (Vulkan devices with 16-bit "
-                       "storage buffers; fp32 arithmetic), fp32, or auto (fp16 where the device has it)",
+                       "storage buffers; fp32 arithmetic), fp32, or auto (fp16 on GPUs with 16-bit storage buffers, "
+                       "fp32 on CPU devices such as lavapipe)",
                        "auto", {"auto", "fp32", "fp16"});
 }
 

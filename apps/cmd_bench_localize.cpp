@@ -212,10 +212,11 @@ int run_bench_localize(const Args& args) {
       {choice_option("backend", "cpu, vulkan or both", "both", {"cpu", "vulkan", "both"}),
        device_option(),
        device_profile_option(),
-       choice_option("precision",
-                     "storage of the network on Vulkan: auto (fp16 where the device has 16-bit storage), fp32, "
-                     "fp16, or both (Vulkan twice, fp32 then fp16)",
-                     "auto", {"auto", "fp32", "fp16", "both"}),
+       choice_option(
+           "precision",
+           "storage of the network on Vulkan: auto (fp16 on GPUs with 16-bit storage, fp32 on CPU devices), fp32, "
+           "fp16, or both (Vulkan twice, fp32 then fp16)",
+           "auto", {"auto", "fp32", "fp16", "both"}),
        threads_option(),
        {"model", "model file (default: the shipped models/trafficloc_edge.model)", true, ""},
        integer_option("runs", "timed runs after the warm-up (median reported)", "3", 1),

@@ -35,8 +35,7 @@ tensor::DType inference_storage(const Backend& backend, Precision precision) {
              "precision fp16: " << backend.name()
                                 << " has no fp16 storage (a Vulkan device with 16-bit storage "
                                    "buffers is needed; use --precision fp32 or auto)");
-  const bool f16 =
-      precision == Precision::fp16 || (precision == Precision::automatic && backend.supports_f16_storage());
+  const bool f16 = precision == Precision::fp16 || (precision == Precision::automatic && backend.prefers_f16_storage());
   return f16 ? tensor::DType::F16 : tensor::DType::F32;
 }
 

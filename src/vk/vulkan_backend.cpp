@@ -16,6 +16,11 @@ VulkanBackend::~VulkanBackend() {
 
 std::string VulkanBackend::name() const { return "vulkan: " + context_->device().name; }
 
+bool VulkanBackend::prefers_f16_storage() const {
+  const DeviceInfo& d = context_->device();
+  return d.storage_buffer_16bit && (d.type != DeviceType::Cpu || !d.profile.empty());
+}
+
 BufferPtr VulkanBackend::allocate(std::size_t bytes) { return context_->allocate(bytes, *this); }
 
 void VulkanBackend::upload(const BufferSlice& dst, const void* src, std::size_t bytes) {

@@ -92,17 +92,23 @@ TEST(VulkanLocalize, TrainedTinyModelFindsTheSamePose) {
   EXPECT_EQ(c.verdict, v.verdict);
 }
 
-// Precision auto: fp16 where the device has 16-bit storage buffers (lavapipe), fp32 where its
-// profile has none (vulkan-minimum); either way the results stay close to the CPU's.
-TEST(VulkanLocalize, AutomaticPrecisionMatchesLikeTheCpu) {
+// Precision auto: fp16 on GPUs with 16-bit storage buffers (and under a GPU's profile), fp32 on
+// lavapipe itself and where the profile has none (vulkan-minimum). fp16 wherever the device
+// has it (lavapipe), else fp32: either way the results stay close to the CPU's.
+TEST(VulkanLocalize, Fp16StorageMatchesLikeTheCpu) {
   cpu::CpuBackend cpu_be(1);
   vk::VulkanBackend vk_be;
   const std::string model = TRAFFICLOC_SHIPPED_MODEL;
+  const vk::DeviceInfo& device = vk_be.context().device();
   const bool f16 = vk_be.supports_f16_storage();
+  EXPECT_EQ(vk_be.prefers_f16_storage(), f16 && (device.type != vk::DeviceType::Cpu || !device.profile.empty()));
   EXPECT_EQ(model::load_model(vk_be, model, model::Precision::automatic)->storage(),
-            f16 ? tensor::DType::F16 : tensor::DType::F32);
-  if (!f16) EXPECT_THROW(model::load_model(vk_be, model, model::Precision::fp16), Error);
-  const Localization c = localize_on(cpu_be, model), v = localize_on(vk_be, model, model::Precision::automatic);
+            vk_be.prefers_f16_storage() ? tensor::DType::F16 : tensor::DType::F32);
+  if (!f16) {
+    EXPECT_THROW(model::load_model(vk_be, model, model::Precision::fp16), Error);
+  }
+  const Localization c = localize_on(cpu_be, model),
+                     v = localize_on(vk_be, model, f16 ? model::Precision::fp16 : model::Precision::fp32);
   // fp16 activations move the fine soft-argmax by fractions of a pixel and flip near-tied
   // coarse patches (a whole patch away): most matches stay within a few pixels.
   const double shared_fine = shared_matches(c.matches_all, v.matches_all, 0.5),
@@ -164,12 +170,13 @@ TEST(VulkanLocalize, Fp16StorageKeepsTheHeadsInFloat32) {
     EXPECT_EQ(out->dtype(), tensor::DType::F32);
 }
 
-TEST(VulkanLocalize, AutomaticPrecisionFindsTheSamePose) {
+TEST(VulkanLocalize, Fp16StorageFindsTheSamePose) {
   const test::LocalizeFixture& f = test::localize_fixture();
   cpu::CpuBackend cpu_be(1);
   vk::VulkanBackend vk_be;
   const Localization c = localize_on(cpu_be, f.trained_model),
-                     v = localize_on(vk_be, f.trained_model, model::Precision::automatic);
+                     v = localize_on(vk_be, f.trained_model,
+                                     vk_be.supports_f16_storage() ? model::Precision::fp16 : model::Precision::fp32);
   ASSERT_TRUE(v.ok) << v.pose.reason;
   const PoseErrors between = pose_errors(c.pose.T_cam_world, v.pose.T_cam_world);
   std::printf("storage %s: %.3f deg, %.3f m from the CPU's pose\n", vk_be.supports_f16_storage() ? "fp16" : "fp32",

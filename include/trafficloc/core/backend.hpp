@@ -51,6 +51,9 @@ class Backend {
   // Whether tensors may be stored as fp16 (DType::F16): Vulkan devices with 16-bit storage
   // buffers, where the kernels read fp16 and compute in fp32.
   virtual bool supports_f16_storage() const { return false; }
+  // Whether fp16 storage is the better default (Precision::automatic): where it halves the
+  // memory traffic that bounds the network, on GPUs. Implies supports_f16_storage().
+  virtual bool prefers_f16_storage() const { return false; }
 
   virtual BufferPtr allocate(std::size_t bytes) = 0;
   // Copies host data into a buffer. Ordered after previously queued work.

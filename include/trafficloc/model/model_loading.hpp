@@ -11,7 +11,7 @@ namespace trafficloc::model {
 
 // How a network stores its weights and activations for inference.
 enum class Precision {
-  automatic,  // fp16 where the backend supports fp16 storage, else fp32
+  automatic,  // fp16 where the backend prefers it (Backend::prefers_f16_storage: GPUs), else fp32
   fp32,
   fp16,  // refused on a backend without fp16 storage
 };

@@ -20,6 +20,10 @@ class VulkanBackend final : public Backend {
   Context& context() { return *context_; }
   // 16-bit storage buffers enabled on the device (its own feature, under the device profile).
   bool supports_f16_storage() const override { return context_->device().storage_buffer_16bit; }
+  // On a GPU, or on a CPU device standing in for one under a device profile. Not on a CPU
+  // device itself (lavapipe): it converts fp16 in its generated code and ran the network
+  // 1.10-1.17x slower with fp16 than with fp32, for the same resident memory.
+  bool prefers_f16_storage() const override;
 
   BufferPtr allocate(std::size_t bytes) override;
   void upload(const BufferSlice& dst, const void* src, std::size_t bytes) override;
