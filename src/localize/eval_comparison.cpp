@@ -25,13 +25,6 @@ std::vector<std::string> split_fields(const std::string& line) {
   }
 }
 
-double median_of(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 // The value at fraction q of the sorted values (linear between neighbours).
 double percentile(std::vector<double> v, double q) {
   std::sort(v.begin(), v.end());

@@ -11,16 +11,21 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 ErrorSummary summarise(std::vector<double> v) {
   ErrorSummary s;
   if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  s.median = n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
   double sum = 0;
   for (double x : v) sum += x;
-  s.mean = sum / double(n);
+  s.mean = sum / double(v.size());
+  s.median = median_of(std::move(v));
   return s;
 }
 
 }  // namespace
+
+double median_of(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
 
 Eigen::Vector3d euler_xyz(const Eigen::Matrix3d& R) {
   // R = Rz(c) Ry(b) Rx(a): R(2,0) = -sin b, R(2,1) = cos b sin a, R(1,0) = cos b sin c.

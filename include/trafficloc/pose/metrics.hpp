@@ -34,6 +34,9 @@ struct AccuracyBucket {
 // The buckets reported: 1 deg / 0.1 m, 2 deg / 0.25 m, 5 deg / 1 m.
 std::vector<AccuracyBucket> default_accuracy_buckets();
 
+// The median of the values (the mean of the two middle ones for an even count); NaN for none.
+double median_of(std::vector<double> values);
+
 struct ErrorSummary {
   double median = 0, mean = 0;
 };
