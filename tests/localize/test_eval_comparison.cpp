@@ -2,12 +2,12 @@
 // known, and the images CSV read back as eval writes it.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
 
+#include "test_files.hpp"
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/localize/eval_comparison.hpp"
 #include "trafficloc/localize/evaluation.hpp"
@@ -23,11 +23,8 @@ ImageErrorRow row(const std::string& inter, int image, std::optional<double> rre
   return r;
 }
 
-fs::path temp_file(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("trafficloc_eval_compare_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
-}
+using test::expect_error;
+using test::temp_file;
 
 void write_text(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
@@ -142,12 +139,7 @@ TEST(EvalComparison, BadCsvFilesNameTheFileAndLine) {
   auto message = [](const std::string& text) {
     const fs::path path = temp_file("bad.csv");
     write_text(path, text);
-    try {
-      read_image_errors_csv(path.string());
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+    return expect_error([&] { read_image_errors_csv(path.string()); });
   };
   const std::string header = "intersection,image,ok,rre_euler_deg,rre_geodesic_deg,rte_m,centre_error_m\n";
   EXPECT_NE(message("").find("empty file"), std::string::npos);

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "localize_fixture.hpp"
+#include "test_files.hpp"
 #include "trafficloc/core/error.hpp"
 #include "trafficloc/cpu/cpu_backend.hpp"
 #include "trafficloc/io/dataset.hpp"
@@ -36,17 +37,8 @@ const Prepared& prepared() {
   return p;
 }
 
-fs::path temp_file(const std::string& name) { return fs::temp_directory_path() / ("trafficloc_test_" + name); }
-
-std::string expect_error(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  ADD_FAILURE() << "expected a trafficloc::Error";
-  return {};
-}
+using test::expect_error;
+using test::temp_file;
 
 TEST(MapFile, RoundTripKeepsEveryTileAndTheSamePose) {
   const Prepared& p = prepared();
